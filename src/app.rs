@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use std::collections::HashMap;
 use std::sync::Mutex;
 
+use crate::accuracy::{converge, Converged, StepControl};
 use crate::design::{Design, DesignedAbsorber, Designer, Tuning};
 use crate::error::{Error, Result};
 use crate::frf::FrequencyResponse;
@@ -71,19 +72,32 @@ pub struct RecordResult {
     pub uncontrolled_response_m: Vec<f64>,
     /// Integrator counters of the controlled run.
     pub stats: IntegrationStats,
-    /// Wall time of both analyses, s.
+    /// Estimated relative step error of J1 and the peaks (None when not estimated).
+    pub j1_error_estimate: Option<f64>,
+    /// What makes this result doubtful (step accuracy, plausibility), in words.
+    pub warnings: Vec<String>,
+    /// Wall time of all analyses of this record, s.
     pub elapsed_s: f64,
 }
 
 /// Runs a scenario: designs the absorbers, then every record with and without them, in parallel.
 pub fn run(scenario: &Scenario) -> Result<RunReport> {
+    run_records(scenario, &load_records(scenario)?)
+}
+
+/// [`run`] on records already read by [`load_records`].
+pub fn run_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<RunReport> {
+    run_inner(scenario, records).map_err(|e| in_scenario(scenario, e))
+}
+
+fn run_inner(scenario: &Scenario, records: &[GroundMotion]) -> Result<RunReport> {
     let a = &scenario.analysis;
-    let records = load_records(scenario)?;
-    check_bands(scenario, &records)?;
+    check_records(scenario, records)?;
+    check_work(scenario, records, runs_of_design(scenario, &[absorber_rule(scenario)]) + 1.0)?;
     let bare = Structure::bare(&scenario.building, a.gravity_m_s2)?;
     let designer =
         Designer::new(&scenario.building, &scenario.absorbers, a.gravity_m_s2, a.response_floor, &scenario.design)?;
-    let j1 = J1Evaluator::new(&bare, &records, a);
+    let j1 = J1Evaluator::new(&bare, records, a, scenario.storey_height_m);
     let design = designer.design(&|i| scenario.absorbers[i].tuning, Some(&|abs: &[Absorber]| j1.mean_j1(abs)))?;
     let absorbers = design.absorbers;
     let structure =
@@ -91,7 +105,7 @@ pub fn run(scenario: &Scenario) -> Result<RunReport> {
     let results = records
         .par_iter()
         .zip(&scenario.records)
-        .map(|(ground, spec)| run_record(&structure, &bare, ground, spec, a))
+        .map(|(ground, spec)| run_record(&structure, &bare, ground, spec, scenario))
         .collect::<Result<Vec<_>>>()?;
     let modes = scenario.building.modes();
     let equivalent_masses_kg = (1..=scenario.building.storey_count())
@@ -107,8 +121,31 @@ pub fn run(scenario: &Scenario) -> Result<RunReport> {
     })
 }
 
+/// Turns a model error into an error of the scenario file (it names `[[absorbers]] #k` or the
+/// key), so that every message names the file.
+pub fn in_scenario(scenario: &Scenario, e: Error) -> Error {
+    match e {
+        Error::Model(message) => Error::Scenario { path: scenario.path.clone(), message },
+        other => other,
+    }
+}
+
+/// Checks the records against the scenario before any work: a record with no motion, and cost
+/// bands past a record's Nyquist frequency, are refused.
+pub fn check_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> {
+    for (g, spec) in records.iter().zip(&scenario.records) {
+        if g.pga_m_s2() == 0.0 {
+            return Err(Error::Record {
+                source_name: spec.name.clone(),
+                message: "every sample is zero (after scaling): there is no motion, and J1 is undefined".into(),
+            });
+        }
+    }
+    check_bands(scenario, records)
+}
+
 /// Fails when a cost band reaches past the Nyquist frequency of a record (nothing there to design for).
-pub fn check_bands(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> {
+fn check_bands(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> {
     let top = scenario.design.bands.iter().map(|b| b.hi_hz).fold(0.0, f64::max);
     for (g, spec) in records.iter().zip(&scenario.records) {
         let nyquist = 0.5 / g.dt_s();
@@ -126,7 +163,7 @@ pub fn check_bands(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> 
 }
 
 /// J1 and the peaks behind it, for one record.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Sample {
     /// J1 (-).
     pub j1: f64,
@@ -136,6 +173,10 @@ pub struct Sample {
     pub peak_uncontrolled_m: f64,
     /// Largest pendulum angle, degrees (None without a pendulum).
     pub max_pendulum_angle_deg: Option<f64>,
+    /// Estimated relative step error of J1 and the peaks (None when not estimated).
+    pub j1_error_estimate: Option<f64>,
+    /// What makes this result doubtful, in words.
+    pub warnings: Vec<String>,
 }
 
 /// Mean J1 over a scenario's records for candidate absorbers, with the uncontrolled peaks
@@ -144,16 +185,24 @@ pub struct J1Evaluator<'a> {
     bare: &'a Structure,
     records: &'a [GroundMotion],
     analysis: &'a AnalysisSettings,
+    storey_height_m: Option<f64>,
     uncontrolled: Mutex<HashMap<(usize, usize), f64>>,
 }
 
 impl<'a> J1Evaluator<'a> {
-    /// An evaluator for the bare building `bare` under `records`.
-    pub fn new(bare: &'a Structure, records: &'a [GroundMotion], analysis: &'a AnalysisSettings) -> Self {
-        Self { bare, records, analysis, uncontrolled: Mutex::new(HashMap::new()) }
+    /// An evaluator for the bare building `bare` (storeys `storey_height_m` high, where known)
+    /// under `records`.
+    pub fn new(
+        bare: &'a Structure,
+        records: &'a [GroundMotion],
+        analysis: &'a AnalysisSettings,
+        storey_height_m: Option<f64>,
+    ) -> Self {
+        Self { bare, records, analysis, storey_height_m, uncontrolled: Mutex::new(HashMap::new()) }
     }
 
-    /// Peak response-floor displacement of the bare building under record `i` at `n` steps per interval, m.
+    /// Peak response-floor displacement of the bare building under record `i` at `n` steps per
+    /// interval, m; an error when it is zero (J1 would be undefined).
     fn uncontrolled_peak(&self, i: usize, n: usize) -> Result<f64> {
         if let Some(p) = self.uncontrolled.lock().ok().and_then(|m| m.get(&(i, n)).copied()) {
             return Ok(p);
@@ -161,40 +210,82 @@ impl<'a> J1Evaluator<'a> {
         let a = self.analysis;
         let mut rec = ResponseRecorder::new(Layout::of(self.bare, a.response_floor), self.bare.dof_count(), None);
         simulate(self.bare, &self.records[i], n, a, &mut rec)?;
-        let peak = rec.finish().0.response_m();
+        let peak = nonzero_response(rec.finish().0.response_m(), self.records[i].name())?;
         if let Ok(mut m) = self.uncontrolled.lock() {
             m.insert((i, n), peak);
         }
         Ok(peak)
     }
 
-    /// J1 and peaks of `absorbers` under record `i`.
+    /// Controlled peaks and the uncontrolled peak under record `i` at `n` steps per interval.
+    fn analyse(&self, structure: &Structure, i: usize, n: usize) -> Result<(Peaks, f64)> {
+        let a = self.analysis;
+        let mut rec = ResponseRecorder::new(Layout::of(structure, a.response_floor), structure.dof_count(), None);
+        simulate(structure, &self.records[i], n, a, &mut rec)?;
+        Ok((rec.finish().0, self.uncontrolled_peak(i, n)?))
+    }
+
+    /// J1 and peaks of `absorbers` under record `i`, at the step the scenario's accuracy
+    /// control settles on (as a single `seismic run` reports them).
     pub fn evaluate(&self, absorbers: &[Absorber], i: usize) -> Result<Sample> {
         let a = self.analysis;
         let structure = self.bare.with_absorbers(absorbers.to_vec(), a.pendulum)?;
-        let n = substeps(&structure, self.records[i].dt_s(), a.step_s);
-        let mut rec = ResponseRecorder::new(Layout::of(&structure, a.response_floor), structure.dof_count(), None);
-        simulate(&structure, &self.records[i], n, a, &mut rec)?;
-        let peaks = rec.finish().0;
-        let peak_uncontrolled_m = self.uncontrolled_peak(i, n)?;
-        let max_pendulum_angle_deg = peaks.max_pendulum_angle_deg();
+        let control = step_control(&structure, self.records[i].dt_s(), a);
+        let c =
+            converge(control, |n| self.analyse(&structure, i, n), |(p, u)| [p.response_m() / u, p.response_m(), *u])?;
+        let (peaks, peak_uncontrolled_m) = &c.result;
+        let mut warnings = c.warnings.clone();
+        warnings.extend(crate::plausibility::response_warnings(peaks, None, self.storey_height_m));
         Ok(Sample {
             j1: peaks.response_m() / peak_uncontrolled_m,
             peak_m: peaks.response_m(),
-            peak_uncontrolled_m,
-            max_pendulum_angle_deg,
+            peak_uncontrolled_m: *peak_uncontrolled_m,
+            max_pendulum_angle_deg: peaks.max_pendulum_angle_deg(),
+            j1_error_estimate: c.error_estimate,
+            warnings,
         })
     }
 
-    /// J1 of `absorbers` under record `i`.
+    /// J1 of `absorbers` under record `i` from one analysis at the starting step (for design
+    /// searches, which compare candidates rather than report them).
     pub fn j1(&self, absorbers: &[Absorber], i: usize) -> Result<f64> {
-        Ok(self.evaluate(absorbers, i)?.j1)
+        let a = self.analysis;
+        let structure = self.bare.with_absorbers(absorbers.to_vec(), a.pendulum)?;
+        let n = substeps(&structure, self.records[i].dt_s(), a.step_s);
+        let (peaks, unc) = self.analyse(&structure, i, n)?;
+        Ok(peaks.response_m() / unc)
     }
 
-    /// Mean J1 over the records; NaN where any run fails.
+    /// Mean J1 over the records; NaN where any run fails. Summed in record order, so the mean
+    /// does not depend on the thread count.
     pub fn mean_j1(&self, absorbers: &[Absorber]) -> f64 {
-        let total: Result<f64> = (0..self.records.len()).into_par_iter().map(|i| self.j1(absorbers, i)).sum();
-        total.map_or(f64::NAN, |t| t / self.records.len() as f64)
+        let each: Result<Vec<f64>> = (0..self.records.len()).into_par_iter().map(|i| self.j1(absorbers, i)).collect();
+        each.map_or(f64::NAN, |v| v.iter().sum::<f64>() / self.records.len() as f64)
+    }
+}
+
+/// `peak_m`, or an error naming `record` when it is zero or not finite.
+fn nonzero_response(peak_m: f64, record: &str) -> Result<f64> {
+    if peak_m > 0.0 && peak_m.is_finite() {
+        Ok(peak_m)
+    } else {
+        Err(Error::Record {
+            source_name: record.to_string(),
+            message: format!(
+                "the uncontrolled response is {peak_m} m: J1 (the ratio to it) is undefined; is the record all zeros or scaled to nothing?"
+            ),
+        })
+    }
+}
+
+/// The step control of one record on `structure`, from the scenario's analysis settings.
+pub fn step_control(structure: &Structure, dt_s: f64, a: &AnalysisSettings) -> StepControl {
+    StepControl {
+        substeps: substeps(structure, dt_s, a.step_s),
+        fixed: a.step_s.is_some(),
+        estimate: a.error_estimate,
+        accuracy: a.accuracy,
+        dt_s,
     }
 }
 
@@ -208,32 +299,12 @@ fn load_record(spec: &RecordSpec) -> Result<GroundMotion> {
         RecordSource::BuiltIn(b) => parse_record(b.text, b.name, &spec.options)?,
         RecordSource::File(path) => {
             let shown = path.display().to_string();
-            let text =
-                read_record_text(path).map_err(|message| Error::Record { source_name: shown.clone(), message })?;
+            let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES)
+                .map_err(|message| Error::Record { source_name: shown.clone(), message })?;
             parse_record(&text, &shown, &spec.options)?
         }
     };
     Ok(ground.scaled(spec.scale))
-}
-
-/// Largest record file read, bytes (about 20 million samples of text): beyond it the file is
-/// refused before it is read.
-pub const MAX_RECORD_BYTES: u64 = 256 << 20;
-
-/// The text of a record file, refused when it is too large or not text.
-fn read_record_text(path: &std::path::Path) -> std::result::Result<String, String> {
-    let size = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?.len();
-    if size > MAX_RECORD_BYTES {
-        return Err(format!(
-            "the file is {} MiB, above the {} MiB limit for a record",
-            size >> 20,
-            MAX_RECORD_BYTES >> 20
-        ));
-    }
-    std::fs::read_to_string(path).map_err(|e| match e.kind() {
-        std::io::ErrorKind::InvalidData => "is not a text file (not valid UTF-8)".to_string(),
-        _ => format!("cannot read: {e}"),
-    })
 }
 
 fn source_label(spec: &RecordSpec) -> String {
@@ -283,45 +354,175 @@ pub fn simulate<M: Model>(
     Ok(stats)
 }
 
+/// One record's analyses at one step count: with and without the absorbers.
+struct Pair {
+    controlled: Peaks,
+    history: History,
+    energy_balance_error: f64,
+    stats: IntegrationStats,
+    uncontrolled: Peaks,
+    uncontrolled_history: History,
+}
+
+fn analyse_pair(
+    structure: &Structure,
+    bare: &Structure,
+    ground: &GroundMotion,
+    n: usize,
+    a: &AnalysisSettings,
+) -> Result<Pair> {
+    let mut unc = ResponseRecorder::new(Layout::of(bare, a.response_floor), bare.dof_count(), Some(n));
+    simulate(bare, ground, n, a, &mut unc)?;
+    let (uncontrolled, uncontrolled_history) = unc.finish();
+    nonzero_response(uncontrolled.response_m(), ground.name())?;
+    let mut rec = (
+        ResponseRecorder::new(Layout::of(structure, a.response_floor), structure.dof_count(), Some(n)),
+        EnergyRecorder::new(structure),
+    );
+    let stats = simulate(structure, ground, n, a, &mut rec)?;
+    let (response, energy) = rec;
+    let (controlled, history) = response.finish();
+    Ok(Pair {
+        controlled,
+        history,
+        energy_balance_error: energy.balance_error(),
+        stats,
+        uncontrolled,
+        uncontrolled_history,
+    })
+}
+
 fn run_record(
     structure: &Structure,
     bare: &Structure,
     ground: &GroundMotion,
     spec: &RecordSpec,
-    a: &AnalysisSettings,
+    scenario: &Scenario,
 ) -> Result<RecordResult> {
+    let a = &scenario.analysis;
     let start = Instant::now();
-    let n = substeps(structure, ground.dt_s(), a.step_s);
     let context = |e: Error| match e {
         Error::Integration(i) => Error::Record { source_name: spec.name.clone(), message: i.to_string() },
         other => other,
     };
-    let mut unc = ResponseRecorder::new(Layout::of(bare, a.response_floor), bare.dof_count(), Some(n));
-    simulate(bare, ground, n, a, &mut unc).map_err(context)?;
-    let (uncontrolled, unc_history) = unc.finish();
-    let mut rec = (
-        ResponseRecorder::new(Layout::of(structure, a.response_floor), structure.dof_count(), Some(n)),
-        EnergyRecorder::new(structure),
-    );
-    let stats = simulate(structure, ground, n, a, &mut rec).map_err(context)?;
-    let (response, energy) = rec;
-    let (controlled, history) = response.finish();
+    let control = step_control(structure, ground.dt_s(), a);
+    let c: Converged<Pair> = converge(
+        control,
+        |n| analyse_pair(structure, bare, ground, n, a),
+        |p| {
+            [
+                p.controlled.response_m() / p.uncontrolled.response_m(),
+                p.controlled.response_m(),
+                p.uncontrolled.response_m(),
+            ]
+        },
+    )
+    .map_err(context)?;
+    let n = c.substeps;
+    let p = c.result;
     let r = a.response_floor - 1;
+    let step_s = ground.dt_s() / n as f64;
+    let mut warnings = c.warnings;
+    warnings.extend(crate::plausibility::response_warnings(
+        &p.controlled,
+        Some(&p.uncontrolled),
+        scenario.storey_height_m,
+    ));
+    warnings.extend(crate::plausibility::run_warnings(ground, a.step_s, step_s, p.energy_balance_error));
     Ok(RecordResult {
         name: spec.name.clone(),
         source: source_label(spec),
         scale: spec.scale,
         pga_m_s2: ground.pga_m_s2(),
         dt_s: ground.dt_s(),
-        step_s: ground.dt_s() / n as f64,
-        performance: performance(&controlled, &uncontrolled),
-        controlled,
-        uncontrolled,
-        energy_balance_error: energy.balance_error(),
-        uncontrolled_response_m: (0..unc_history.time_s.len()).map(|i| unc_history.value(i, r)).collect(),
-        history,
-        stats,
+        step_s,
+        performance: performance(&p.controlled, &p.uncontrolled),
+        controlled: p.controlled,
+        uncontrolled: p.uncontrolled,
+        energy_balance_error: p.energy_balance_error,
+        uncontrolled_response_m: (0..p.uncontrolled_history.time_s.len())
+            .map(|i| p.uncontrolled_history.value(i, r))
+            .collect(),
+        history: p.history,
+        stats: p.stats,
+        j1_error_estimate: c.error_estimate,
+        warnings,
         elapsed_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The tuning rule each absorber of the scenario is designed by in `run`.
+fn absorber_rule(scenario: &Scenario) -> Vec<TuningName> {
+    scenario.absorbers.iter().map(|a| a.tuning).collect()
+}
+
+/// Time-history runs per record that designing by `rules` costs (min-j1 runs its evaluations).
+pub fn runs_of_design(scenario: &Scenario, rules: &[Vec<TuningName>]) -> f64 {
+    let searches = rules.iter().filter(|r| r.contains(&TuningName::MinJ1)).count();
+    (searches * scenario.design.j1_evaluations) as f64
+}
+
+/// The building with the scenario's absorbers designed by the closed forms (fixed points where
+/// a search is asked for): what sets the analysis step, known before any design work.
+fn preview_structure(scenario: &Scenario) -> Result<Structure> {
+    let a = &scenario.analysis;
+    let designer =
+        Designer::new(&scenario.building, &scenario.absorbers, a.gravity_m_s2, a.response_floor, &scenario.design)?;
+    let rule = |i: usize| match scenario.absorbers[i].tuning {
+        TuningName::Manual => TuningName::Manual,
+        _ => TuningName::FixedPoints,
+    };
+    let design = designer.design(&rule, None)?;
+    Structure::new(
+        &scenario.building,
+        design.absorbers.iter().map(|d| d.absorber).collect(),
+        a.pendulum,
+        a.gravity_m_s2,
+    )
+}
+
+/// Refuses, before it starts, work past `[analysis] max_steps`: `runs` analyses of every
+/// record with and without the absorbers (at least three steps' worth each when the step error
+/// is estimated: h and h/2).
+pub fn check_work(scenario: &Scenario, records: &[GroundMotion], runs: f64) -> Result<()> {
+    if runs <= 0.0 {
+        return Ok(());
+    }
+    let a = &scenario.analysis;
+    let structure = preview_structure(scenario)?;
+    let factor = if a.error_estimate { 3.0 } else { 1.0 };
+    let target_s = a.step_s.unwrap_or_else(|| shortest_period_s(&structure) / STEPS_PER_SHORTEST_PERIOD);
+    let per_interval = |g: &GroundMotion| (g.dt_s() / target_s * (1.0 - 1e-9)).ceil().max(1.0);
+    let total: f64 =
+        records.iter().map(|g| (g.samples_m_s2().len() - 1) as f64 * per_interval(g) * 2.0 * factor * runs).sum();
+    if total.is_finite() && total <= a.max_steps {
+        return Ok(());
+    }
+    let why = match a.step_s {
+        Some(h) => format!("step_s = {h} s; give a larger step_s"),
+        None => {
+            let own = fastest_absorber(&structure, a.gravity_m_s2, target_s * STEPS_PER_SHORTEST_PERIOD);
+            format!(
+                "the default step {target_s:.3e} s is 1/{STEPS_PER_SHORTEST_PERIOD} of the shortest natural period{}; give step_s",
+                own.map_or_else(String::new, |k| format!(", that of [[absorbers]] #{k} (check its values)"))
+            )
+        }
+    };
+    Err(Error::Scenario {
+        path: scenario.path.clone(),
+        message: format!(
+            "[analysis] this would take {total:.2e} analysis steps ({runs} runs of {} records, {why}), above max_steps = {:e}; raise max_steps to allow it",
+            records.len(),
+            a.max_steps
+        ),
+    })
+}
+
+/// The absorber whose own natural period is the shortest period of the model, if one is.
+fn fastest_absorber(structure: &Structure, gravity_m_s2: f64, shortest_s: f64) -> Option<usize> {
+    structure.absorbers().iter().enumerate().find_map(|(i, ab)| {
+        let own_s = std::f64::consts::TAU / ab.natural_frequency_rad_s(gravity_m_s2);
+        (own_s <= 1.5 * shortest_s || !shortest_s.is_finite() || shortest_s == 0.0).then_some(i + 1)
     })
 }
 
@@ -347,13 +548,23 @@ pub struct DesignComparison {
 /// Designs the scenario's absorbers by every method of `[design] methods` (absorbers with
 /// `tuning = "manual"` stay as given).
 pub fn design(scenario: &Scenario) -> Result<DesignComparison> {
+    design_records(scenario, &load_records(scenario)?)
+}
+
+/// [`design`] on records already read by [`load_records`].
+pub fn design_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<DesignComparison> {
+    design_inner(scenario, records).map_err(|e| in_scenario(scenario, e))
+}
+
+fn design_inner(scenario: &Scenario, records: &[GroundMotion]) -> Result<DesignComparison> {
     let a = &scenario.analysis;
+    check_records(scenario, records)?;
+    let rules: Vec<Vec<TuningName>> = scenario.report.methods.iter().map(|m| vec![*m]).collect();
+    check_work(scenario, records, runs_of_design(scenario, &rules))?;
     let designer =
         Designer::new(&scenario.building, &scenario.absorbers, a.gravity_m_s2, a.response_floor, &scenario.design)?;
-    let records = load_records(scenario)?;
-    check_bands(scenario, &records)?;
     let bare = Structure::bare(&scenario.building, a.gravity_m_s2)?;
-    let evaluator = J1Evaluator::new(&bare, &records, a);
+    let evaluator = J1Evaluator::new(&bare, records, a, scenario.storey_height_m);
     let j1 = |abs: &[Absorber]| evaluator.mean_j1(abs);
     let mut designs = Vec::new();
     let mut elapsed_s = Vec::new();
@@ -364,14 +575,32 @@ pub fn design(scenario: &Scenario) -> Result<DesignComparison> {
         designs.push((method.label().to_string(), designer.design(&rule, Some(&j1))?));
         elapsed_s.push(Some(start.elapsed().as_secs_f64()));
     }
-    let paper_shape = scenario.absorbers.len() == 2
-        && scenario.absorbers[0].kind == KindName::Pendulum
-        && scenario.absorbers[1].kind == KindName::SpringMass;
-    if paper_shape {
+    if is_paper_case(scenario) {
         designs.push((PAPER_GA.to_string(), designer.fixed_design(&PAPER_GA_TUNINGS, TuningName::Ga)?));
         elapsed_s.push(None);
     }
     Ok(DesignComparison { scenario: scenario.name.clone(), designs, elapsed_s })
+}
+
+/// True when the scenario is the paper's case: its building (Table 1 and §4's damping) with a
+/// pendulum on floor 2 tuned to mode 1 and a spring-mass on floor 2 tuned to mode 2, given by
+/// mass ratios — where the paper's own results (Table 3) apply.
+pub fn is_paper_case(scenario: &Scenario) -> bool {
+    let paper = crate::scenario::paper_building();
+    let close =
+        |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * y.abs());
+    let b = &scenario.building;
+    let shape = |i: usize, kind: KindName, mode: usize| {
+        scenario.absorbers.get(i).is_some_and(|a| {
+            a.kind == kind && a.floor == 2 && a.mode == Some(mode) && matches!(a.mass, MassSpec::Ratio(_))
+        })
+    };
+    close(b.masses_kg(), paper.masses_kg())
+        && close(b.storey_stiffness_n_per_m(), paper.storey_stiffness_n_per_m())
+        && close(b.damping_ratios(), paper.damping_ratios())
+        && scenario.absorbers.len() == 2
+        && shape(0, KindName::Pendulum, 1)
+        && shape(1, KindName::SpringMass, 2)
 }
 
 /// Frequency-response curves of one absorber's mass-ratio family (paper Figs. 9-12).
@@ -416,9 +645,18 @@ pub fn frequency_response(scenario: &Scenario, absorbers: Vec<Absorber>) -> Resu
 /// FRFs of the bare building and of every design method, and the families over each absorber's
 /// mass ratio (multipliers of `[design] family_multipliers`) by fixed points and by the GA.
 pub fn frf(scenario: &Scenario) -> Result<FrfReport> {
+    frf_records(scenario, &load_records(scenario)?)
+}
+
+/// [`frf`] on records already read by [`load_records`].
+pub fn frf_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<FrfReport> {
+    frf_inner(scenario, records).map_err(|e| in_scenario(scenario, e))
+}
+
+fn frf_inner(scenario: &Scenario, records: &[GroundMotion]) -> Result<FrfReport> {
     let r = &scenario.report;
     let freqs: Vec<f64> = (0..r.frf_points).map(|i| r.frf_max_hz * i as f64 / (r.frf_points - 1) as f64).collect();
-    let comparison = design(scenario)?;
+    let comparison = design_inner(scenario, records)?;
     let curve =
         |absorbers: Vec<Absorber>| -> Result<Vec<f64>> { Ok(frequency_response(scenario, absorbers)?.curve(&freqs)) };
     let bare = curve(Vec::new())?;

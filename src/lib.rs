@@ -28,12 +28,16 @@
 //! assert!(report.records[0].performance.j1 < 1.0);
 //! ```
 
+pub mod accuracy;
 pub mod app;
 pub mod design;
 pub mod error;
+pub mod input;
 pub mod metrics;
 pub mod model;
+pub mod numbers;
 pub mod output;
+pub mod plausibility;
 pub mod record;
 pub mod scenario;
 pub mod solver;

@@ -2,11 +2,12 @@
 
 mod cli;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Parser;
-use seismic::scenario::Scenario;
+use seismic::output::OutputDir;
+use seismic::scenario::{RecordSource, Scenario};
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
@@ -31,66 +32,48 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
     let (path, out) = (path.clone(), out.clone());
     let scenario = Scenario::load(&path)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("output").join(&scenario.name));
+    // Every input is read and checked before the folder is locked and any work starts.
+    let records = seismic::app::load_records(&scenario)?;
+    let mut inputs = input_files(&scenario);
+    match &command {
+        cli::Command::Merge { shards, .. } => {
+            inputs.extend(shards.iter().flat_map(|d| [d.join("j1_table.csv"), d.join("sweep.json")]))
+        }
+        cli::Command::Validate { peer: Some(p), .. } => inputs.push(p.clone()),
+        _ => {}
+    }
+    seismic::output::check_inputs(&dir, &scenario, &inputs)?;
     let files = match command {
         cli::Command::Run { .. } => {
-            let report = seismic::app::run(&scenario)?;
+            let mut folder = OutputDir::open(&dir, &inputs)?;
+            let report = seismic::app::run_records(&scenario, &records)?;
             print!("{}", seismic::output::run_table(&report));
-            seismic::output::write_run(&report, &dir)?
+            for r in &report.records {
+                for w in &r.warnings {
+                    eprintln!("seismic: warning: {}: {w}", r.name);
+                }
+            }
+            seismic::output::write_run(&report, &mut folder)?
         }
         cli::Command::Design { .. } => {
-            let comparison = seismic::app::design(&scenario)?;
+            let mut folder = OutputDir::open(&dir, &inputs)?;
+            let comparison = seismic::app::design_records(&scenario, &records)?;
             print!("{}", seismic::output::design_table(&comparison));
-            seismic::output::write_design(&comparison, &dir)?
+            seismic::output::write_design(&comparison, &mut folder)?
         }
-        cli::Command::Sweep { shard, .. } => {
-            // The lock covers the whole run: the journal lives in the folder.
-            let _lock = seismic::output::journal::DirLock::acquire(&dir)?;
-            let text = std::fs::read_to_string(&path)?;
-            let fingerprint = format!("{:016x} shard {shard:?}", fnv1a(&text));
-            let (journal, done) = seismic::output::journal::Journal::open(&dir, &fingerprint)?;
-            if !done.is_empty() {
-                eprintln!("seismic: resuming from {} rows an interrupted run finished", done.len());
-            }
-            let bar = progress_bar();
-            let progress = |done: usize, total: usize| {
-                if let Some(b) = &bar {
-                    b.set_length(total as u64);
-                    b.set_position(done as u64);
-                }
-            };
-            let journal_error = std::sync::Mutex::new(None);
-            let finished = |rows: &[seismic::sweep::SweepRow]| {
-                if let Err(e) = journal.append(rows) {
-                    if let Ok(mut slot) = journal_error.lock() {
-                        slot.get_or_insert(e);
-                    }
-                }
-            };
-            let hooks = seismic::sweep::SweepHooks { done, finished: &finished, progress: &progress };
-            let rows = seismic::sweep::sweep_with(&scenario, shard, hooks)?;
-            if let Some(b) = &bar {
-                b.finish_and_clear();
-            }
-            if let Some(e) = journal_error.into_inner().ok().flatten() {
-                eprintln!("seismic: warning: the resume journal could not be written: {e}");
-            }
-            // The journal goes only once the outputs are safely written.
-            let files = write_sweep_outputs(&scenario, &rows, &dir)?;
-            journal.finish();
-            fail_on_failed_rows(&rows, &dir)?;
-            files
-        }
+        cli::Command::Sweep { shard, .. } => sweep(&scenario, &records, shard, &dir, &inputs)?,
         cli::Command::Merge { shards, .. } => {
-            let tables = shards
-                .iter()
-                .map(|d| seismic::output::read_sweep_table(&d.join("j1_table.csv")))
-                .collect::<Result<Vec<_>, _>>()?;
+            let fingerprint = seismic::sweep::fingerprint(&scenario, &records);
+            let tables =
+                shards.iter().map(|d| seismic::output::read_shard(d, &fingerprint)).collect::<Result<Vec<_>, _>>()?;
+            let mut folder = OutputDir::open(&dir, &inputs)?;
             let rows = seismic::sweep::merge(&scenario, tables)?;
-            let files = write_sweep_outputs(&scenario, &rows, &dir)?;
+            let files = write_sweep_outputs(&scenario, &rows, &fingerprint, &mut folder)?;
             fail_on_failed_rows(&rows, &dir)?;
             files
         }
         cli::Command::Validate { peer, .. } => {
+            let mut folder = OutputDir::open(&dir, &inputs)?;
             let v = seismic::validate::validate(&scenario, peer.as_deref())?;
             let mut command = format!("seismic validate {} --out {}", path.display(), dir.display());
             if let Some(p) = &peer {
@@ -99,18 +82,89 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
             let text = seismic::validate::markdown(&v, &command);
             let failing = v.checks.iter().filter(|c| !c.passes()).count();
             println!("{} checks, {failing} outside their tolerance", v.checks.len());
-            let file = dir.join("validation.md");
-            seismic::output::write_all(&dir, &[(file.clone(), text.into_bytes())])?;
-            vec![file]
+            let files = folder.commit("validate", vec![("validation.md".to_string(), text.into_bytes())])?;
+            if failing > 0 {
+                anyhow::bail!(
+                    "{failing} of {} checks disagree with their reference (marked DISAGREES in {})",
+                    v.checks.len(),
+                    dir.join("validation.md").display()
+                );
+            }
+            files
         }
         cli::Command::Frf { .. } => {
-            let report = seismic::app::frf(&scenario)?;
+            let mut folder = OutputDir::open(&dir, &inputs)?;
+            let report = seismic::app::frf_records(&scenario, &records)?;
             print!("{}", seismic::output::frf_summary(&report));
-            seismic::output::write_frf(&report, &dir)?
+            seismic::output::write_frf(&report, &mut folder)?
         }
     };
     println!("wrote {} files to {}", files.len(), dir.display());
     Ok(())
+}
+
+/// The files a scenario reads: itself and its record files.
+fn input_files(scenario: &Scenario) -> Vec<PathBuf> {
+    let mut files = vec![scenario.path.clone()];
+    files.extend(scenario.records.iter().filter_map(|r| match &r.source {
+        RecordSource::File(p) => Some(p.clone()),
+        RecordSource::BuiltIn(_) => None,
+    }));
+    files
+}
+
+/// `seismic sweep`: checked, locked, journalled (resumable), written, and failed when any row failed.
+fn sweep(
+    scenario: &Scenario,
+    records: &[seismic::record::GroundMotion],
+    shard: Option<seismic::sweep::Shard>,
+    dir: &Path,
+    inputs: &[PathBuf],
+) -> anyhow::Result<Vec<PathBuf>> {
+    seismic::sweep::check_sweep(scenario, records)?;
+    // The lock covers the whole run: the journal lives in the folder.
+    let mut folder = OutputDir::open(dir, inputs)?;
+    let fingerprint = seismic::sweep::fingerprint(scenario, records);
+    let (journal, done) = seismic::output::journal::Journal::open(dir, &format!("{fingerprint} shard {shard:?}"))?;
+    if !done.is_empty() {
+        eprintln!("seismic: resuming from {} rows an interrupted run finished", done.len());
+    }
+    let bar = progress_bar();
+    let progress = |done: usize, total: usize| {
+        if let Some(b) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        }
+    };
+    let journal_error = std::sync::Mutex::new(None);
+    let finished = |rows: &[seismic::sweep::SweepRow]| {
+        if let Err(e) = journal.append(rows) {
+            if let Ok(mut slot) = journal_error.lock() {
+                slot.get_or_insert(e);
+            }
+        }
+    };
+    let hooks = seismic::sweep::SweepHooks { done, finished: &finished, progress: &progress };
+    let rows = seismic::sweep::sweep_with(scenario, records, shard, hooks)?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    if let Some(e) = journal_error.into_inner().ok().flatten() {
+        eprintln!("seismic: warning: the resume journal could not be written: {e}");
+    }
+    // The journal goes only once the outputs are safely written.
+    let files = write_sweep_outputs(scenario, &rows, &fingerprint, &mut folder)?;
+    journal.finish();
+    let warned = rows.iter().filter(|r| !r.warnings.is_empty()).count();
+    if warned > 0 {
+        eprintln!(
+            "seismic: warning: {warned} of {} rows carry warnings (see the warnings column of {})",
+            rows.len(),
+            dir.join("j1_table.csv").display()
+        );
+    }
+    fail_on_failed_rows(&rows, dir)?;
+    Ok(files)
 }
 
 /// A progress bar on stderr when it is a terminal; None otherwise (quiet in logs and pipes).
@@ -132,14 +186,15 @@ fn progress_bar() -> Option<indicatif::ProgressBar> {
 fn write_sweep_outputs(
     scenario: &Scenario,
     rows: &[seismic::sweep::SweepRow],
-    dir: &std::path::Path,
+    fingerprint: &str,
+    folder: &mut OutputDir,
 ) -> anyhow::Result<Vec<PathBuf>> {
     print!("{}", seismic::output::sweep_table(scenario, rows));
-    Ok(seismic::output::write_sweep(scenario, rows, dir)?)
+    Ok(seismic::output::write_sweep(scenario, rows, fingerprint, folder)?)
 }
 
 /// Fails when any row of a written sweep failed: the exit status says so.
-fn fail_on_failed_rows(rows: &[seismic::sweep::SweepRow], dir: &std::path::Path) -> anyhow::Result<()> {
+fn fail_on_failed_rows(rows: &[seismic::sweep::SweepRow], dir: &Path) -> anyhow::Result<()> {
     let failed = rows.iter().filter(|r| !r.is_ok()).count();
     if failed > 0 {
         anyhow::bail!(
@@ -149,9 +204,4 @@ fn fail_on_failed_rows(rows: &[seismic::sweep::SweepRow], dir: &std::path::Path)
         );
     }
     Ok(())
-}
-
-/// FNV-1a hash of a scenario's text: a resume journal belongs to exactly one scenario.
-fn fnv1a(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
 }

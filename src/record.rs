@@ -213,8 +213,15 @@ pub fn parse_record(text: &str, source: &str, options: &ReadOptions) -> Result<G
         RecordFormat::At2 => parse_at2(text).map_err(fail)?,
         _ => parse_columns(text, options, format).map_err(fail)?,
     };
-    let units = reconcile("units", raw.units, options.units, |a, b| a == b).map_err(fail)?;
-    let units = units
+    let names = reconcile(
+        "units",
+        raw.units.map(AccelerationUnits::name),
+        options.units.map(AccelerationUnits::name),
+        |a, b| a == b,
+    )
+    .map_err(fail)?;
+    let units = names
+        .and_then(AccelerationUnits::parse)
         .ok_or_else(|| fail("the file does not state its units: give units = \"g\" | \"m/s2\" | \"cm/s2\"".into()))?;
     let dt = reconcile("dt", raw.dt_s, options.dt_s, |a, b| (a - b).abs() <= 1e-6 * a.abs()).map_err(fail)?;
     let dt = dt.ok_or_else(|| fail("the file does not state its sample step: give dt_s".into()))?;

@@ -26,6 +26,68 @@ pub const PAPER_COLUMN_MODULUS_PA: f64 = 190e9;
 /// Paper §4: modal damping ratios of the bare building.
 pub const PAPER_DAMPING_RATIOS: [f64; 2] = [0.025, 0.01];
 
+/// Largest scenario file read, bytes.
+pub const MAX_SCENARIO_BYTES: u64 = 16 << 20;
+/// Longest scenario or record name, bytes: every output file name made from it stays well
+/// inside the 255-byte limit of file systems.
+pub const MAX_NAME_BYTES: usize = 100;
+/// Most values of one `[sweep]` ratio, and most points of a whole sweep.
+pub const MAX_SWEEP_POINTS: usize = 100_000;
+/// Most record scale factors of a sweep.
+pub const MAX_SCALES: usize = 100;
+/// Most records of a scenario.
+pub const MAX_RECORDS: usize = 1_000;
+/// Largest GA population.
+pub const MAX_POPULATION: usize = 10_000;
+/// Largest GA generation count, and most J1 evaluations of `min-j1`.
+pub const MAX_GENERATIONS: usize = 100_000;
+/// Most points of an FRF plot.
+pub const MAX_FRF_POINTS: usize = 1_000_000;
+/// Most grid intervals per band of the peak search.
+pub const MAX_PEAK_GRID: usize = 100_000;
+/// Most mass-ratio multipliers of the FRF families.
+pub const MAX_FAMILY: usize = 100;
+/// Default for `[analysis] max_steps`: the analysis steps one command may take in all.
+pub const DEFAULT_MAX_STEPS: f64 = 1e10;
+/// Default for `[analysis] accuracy`: the relative step error of J1 and the peaks aimed at.
+pub const DEFAULT_ACCURACY: f64 = 1e-3;
+/// Smallest absorber mass as a fraction of the building's mass: lighter absorbers do nothing
+/// measurable and make the mass matrix singular to working precision.
+pub const MIN_ABSORBER_MASS_FRACTION: f64 = 1e-6;
+
+/// Record names that would collide with a file some command writes (`<record>.csv` beside
+/// `summary.json`, `frf.csv`, `j1_table.csv`, ...): the stems of every fixed output name and
+/// the prefixes of the generated ones.
+pub fn is_reserved_record_name(stem: &str) -> bool {
+    const NAMES: [&str; 8] = ["summary", "design", "ga_history", "frf", "j1_table", "sweep", "validation", "report"];
+    const PREFIXES: [&str; 3] = ["frf_", "ga_history_", "j1_"];
+    let lower = stem.to_ascii_lowercase();
+    NAMES.contains(&lower.as_str()) || PREFIXES.iter().any(|p| lower.starts_with(p)) || stem.starts_with('.')
+}
+
+/// Checks a scenario or record name that names an output folder or file.
+fn check_name(key: &str, name: &str) -> std::result::Result<(), String> {
+    let problem = if name.trim().is_empty() {
+        Some("is empty")
+    } else if name.contains(['/', '\\']) {
+        Some("holds a slash")
+    } else if name.chars().any(char::is_control) {
+        Some("holds a control character")
+    } else if name.starts_with('.') {
+        Some("starts with a dot")
+    } else if name.len() > MAX_NAME_BYTES {
+        Some("is too long")
+    } else {
+        None
+    };
+    match problem {
+        Some(p) => Err(format!(
+            "{key} = {name:?} {p}: give a name of at most {MAX_NAME_BYTES} bytes without slashes, control characters or a leading dot (it names an output)"
+        )),
+        None => Ok(()),
+    }
+}
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScenario {
@@ -274,6 +336,9 @@ struct RawAnalysis {
     max_iterations: Option<usize>,
     rtol: Option<f64>,
     atol: Option<f64>,
+    accuracy: Option<f64>,
+    error_estimate: Option<bool>,
+    max_steps: Option<f64>,
 }
 
 impl Default for RawAnalysis {
@@ -365,6 +430,13 @@ pub struct AnalysisSettings {
     pub gravity_m_s2: f64,
     /// Floor whose displacement defines J1, 1-based.
     pub response_floor: usize,
+    /// Relative step error of J1 and the peaks aimed at (and warned about), -.
+    pub accuracy: f64,
+    /// Whether each record also runs at half the step, for the Richardson error estimate
+    /// (and, at the default step, refinement until the estimate meets `accuracy`).
+    pub error_estimate: bool,
+    /// Most analysis steps one command may take in all.
+    pub max_steps: f64,
 }
 
 /// A scenario, validated.
@@ -374,6 +446,8 @@ pub struct Scenario {
     pub name: String,
     /// File it was read from.
     pub path: PathBuf,
+    /// The scenario's text, as read (part of a sweep's fingerprint).
+    pub text: String,
     /// The bare building.
     pub building: Building,
     /// Absorbers to design or build.
@@ -388,12 +462,20 @@ pub struct Scenario {
     pub report: DesignReport,
     /// The mass-ratio sweep (defaults: each ratio from 1x to 4x its value in 31 points).
     pub sweep: SweepSettings,
+    /// Storey height, m, where the building is given by its columns (their length): the drift
+    /// ratio's denominator for the plausibility warnings; None for storey stiffnesses.
+    pub storey_height_m: Option<f64>,
+}
+
+/// The paper's building (Table 1, §4 damping), as the defaults of `[building]` give it.
+pub fn paper_building() -> Building {
+    building(RawBuilding::default()).expect("the paper's building is valid").0
 }
 
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| scenario_error(path, format!("cannot read: {e}")))?;
+        let text = crate::input::read_text(path, MAX_SCENARIO_BYTES).map_err(|m| scenario_error(path, m))?;
         Self::parse(&text, path)
     }
 
@@ -401,22 +483,23 @@ impl Scenario {
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
         let raw: RawScenario = toml::from_str(text).map_err(|e| scenario_error(path, toml_message(text, &e)))?;
         let fail = |m: String| scenario_error(path, m);
-        if raw.name.trim().is_empty() || raw.name.contains(['/', '\\']) || raw.name == "." || raw.name == ".." {
-            return Err(fail(format!(
-                "name = {:?}: give a non-empty name without slashes (it names the output folder)",
-                raw.name
-            )));
-        }
-        let building = building(raw.building).map_err(|m| fail(format!("[building] {m}")))?;
+        check_name("name", &raw.name).map_err(fail)?;
+        let (building, storey_height_m) = building(raw.building).map_err(|m| fail(format!("[building] {m}")))?;
         let floors = building.storey_count();
         let absorbers = raw
             .absorbers
             .into_iter()
             .enumerate()
-            .map(|(i, a)| absorber(i + 1, a, floors).map_err(|m| fail(format!("[[absorbers]] #{}: {m}", i + 1))))
+            .map(|(i, a)| {
+                absorber(i + 1, a, floors, building.masses_kg().iter().sum())
+                    .map_err(|m| fail(format!("[[absorbers]] #{}: {m}", i + 1)))
+            })
             .collect::<Result<Vec<_>>>()?;
         if raw.records.is_empty() {
             return Err(fail("no [[records]]: give at least one ground motion".into()));
+        }
+        if raw.records.len() > MAX_RECORDS {
+            return Err(fail(format!("[[records]]: {} records, above the limit of {MAX_RECORDS}", raw.records.len())));
         }
         let base = path.parent().unwrap_or(Path::new("."));
         let records = raw
@@ -442,6 +525,7 @@ impl Scenario {
         Ok(Self {
             name: raw.name,
             path: path.to_path_buf(),
+            text: text.to_string(),
             building,
             absorbers,
             records,
@@ -449,6 +533,7 @@ impl Scenario {
             design,
             report,
             sweep,
+            storey_height_m,
         })
     }
 }
@@ -471,13 +556,15 @@ fn toml_message(text: &str, e: &toml::de::Error) -> String {
     }
 }
 
-fn building(raw: RawBuilding) -> std::result::Result<Building, String> {
+/// The building and, where given by columns, the storey height (m).
+fn building(raw: RawBuilding) -> std::result::Result<(Building, Option<f64>), String> {
     let masses = raw.floor_masses_kg.unwrap_or_else(|| PAPER_FLOOR_MASSES_KG.to_vec());
     let n = masses.len();
     let columns_given = raw.column_count.is_some()
         || raw.column_length_m.is_some()
         || raw.column_inertia_m4.is_some()
         || raw.column_modulus_pa.is_some();
+    let mut height = None;
     let stiffness = match raw.storey_stiffness_n_per_m {
         Some(_) if columns_given => {
             return Err("give either the column properties or storey_stiffness_n_per_m, not both".into())
@@ -492,6 +579,7 @@ fn building(raw: RawBuilding) -> std::result::Result<Building, String> {
             positive("column_length_m", length)?;
             positive("column_inertia_m4", inertia)?;
             positive("column_modulus_pa", modulus)?;
+            height = Some(length);
             vec![column_storey_stiffness(count, modulus, inertia, length); n]
         }
     };
@@ -500,10 +588,11 @@ fn building(raw: RawBuilding) -> std::result::Result<Building, String> {
         None if n == PAPER_DAMPING_RATIOS.len() => PAPER_DAMPING_RATIOS.to_vec(),
         None => return Err(format!("damping_ratios: give one ratio per mode ({n} floors)")),
     };
-    Building::new(masses, stiffness, damping).map_err(|e| match e {
+    let b = Building::new(masses, stiffness, damping).map_err(|e| match e {
         Error::Model(m) => m,
         other => other.to_string(),
-    })
+    })?;
+    Ok((b, height))
 }
 
 fn positive(key: &str, v: f64) -> std::result::Result<(), String> {
@@ -514,7 +603,12 @@ fn positive(key: &str, v: f64) -> std::result::Result<(), String> {
     }
 }
 
-fn absorber(index: usize, a: RawAbsorber, floors: usize) -> std::result::Result<AbsorberSpec, String> {
+fn absorber(
+    index: usize,
+    a: RawAbsorber,
+    floors: usize,
+    building_mass_kg: f64,
+) -> std::result::Result<AbsorberSpec, String> {
     if a.floor == 0 || a.floor > floors {
         return Err(format!("floor = {} does not exist (the building has floors 1 to {floors})", a.floor));
     }
@@ -546,6 +640,11 @@ fn absorber(index: usize, a: RawAbsorber, floors: usize) -> std::result::Result<
         (Some(_), Some(_)) => return Err("give mass_ratio or mass_kg, not both".into()),
         (Some(mu), None) => {
             positive("mass_ratio", mu)?;
+            if mu < MIN_ABSORBER_MASS_FRACTION {
+                return Err(format!(
+                    "mass_ratio = {mu} is below {MIN_ABSORBER_MASS_FRACTION}: so light an absorber does nothing measurable and leaves the mass matrix singular"
+                ));
+            }
             if a.mode.is_none() {
                 return Err("mass_ratio needs the target mode (mode = 1, 2, ...)".into());
             }
@@ -553,6 +652,11 @@ fn absorber(index: usize, a: RawAbsorber, floors: usize) -> std::result::Result<
         }
         (None, Some(m)) => {
             positive("mass_kg", m)?;
+            if m < MIN_ABSORBER_MASS_FRACTION * building_mass_kg {
+                return Err(format!(
+                    "mass_kg = {m} is below {MIN_ABSORBER_MASS_FRACTION} of the building's {building_mass_kg} kg: so light an absorber does nothing measurable and leaves the mass matrix singular"
+                ));
+            }
             MassSpec::Kilograms(m)
         }
         (None, None) => return Err("give mass_ratio (with mode) or mass_kg".into()),
@@ -621,8 +725,11 @@ fn record(r: RawRecord, base: &Path) -> std::result::Result<RecordSpec, String> 
     let name = r.name.unwrap_or_else(|| {
         Path::new(&r.file).file_stem().map_or_else(|| r.file.clone(), |s| s.to_string_lossy().into_owned())
     });
-    if name.is_empty() || name.contains(['/', '\\']) {
-        return Err(format!("name = {name:?}: give a non-empty name without slashes (it names the output file)"));
+    check_name("name", &name)?;
+    if is_reserved_record_name(&name) {
+        return Err(format!(
+            "name = {name:?} is reserved: {name}.csv would collide with an output of seismic (summary, design, frf, j1_..., ...); give another name"
+        ));
     }
     Ok(RecordSpec { name, source, options: ReadOptions { format, column, units, dt_s: r.dt_s }, scale: r.scale })
 }
@@ -662,6 +769,12 @@ fn analysis(a: RawAnalysis, floors: usize) -> std::result::Result<AnalysisSettin
         positive("atol", t)?;
         dopri.atol = t;
     }
+    let accuracy = a.accuracy.unwrap_or(DEFAULT_ACCURACY);
+    if !(accuracy.is_finite() && accuracy > 0.0 && accuracy <= 0.1) {
+        return Err(format!("accuracy = {accuracy} must lie in (0, 0.1] (a relative error)"));
+    }
+    let max_steps = a.max_steps.unwrap_or(DEFAULT_MAX_STEPS);
+    positive("max_steps", max_steps)?;
     let pendulum = match a.pendulum {
         PendulumName::Nonlinear => PendulumModel::Nonlinear,
         PendulumName::Linear => PendulumModel::Linear,
@@ -674,7 +787,19 @@ fn analysis(a: RawAnalysis, floors: usize) -> std::result::Result<AnalysisSettin
         pendulum,
         gravity_m_s2: a.gravity_m_s2,
         response_floor,
+        accuracy,
+        error_estimate: a.error_estimate.unwrap_or(true),
+        max_steps,
     })
+}
+
+/// Refuses a count above its documented limit (the work or memory it asks for).
+fn at_most(key: &str, value: usize, limit: usize) -> std::result::Result<(), String> {
+    if value > limit {
+        Err(format!("{key} = {value} is above the limit of {limit}"))
+    } else {
+        Ok(())
+    }
 }
 
 fn ordered_pair(key: &str, p: [f64; 2]) -> std::result::Result<(f64, f64), String> {
@@ -728,6 +853,7 @@ fn design(d: RawDesign) -> std::result::Result<(DesignSettings, DesignReport), S
         if p < 2 {
             return Err(format!("population = {p}: the GA needs at least 2 members"));
         }
+        at_most("population", p, MAX_POPULATION)?;
         ga.population = p;
     }
     if let Some(m) = d.mutation_rate {
@@ -743,6 +869,7 @@ fn design(d: RawDesign) -> std::result::Result<(DesignSettings, DesignReport), S
         ga.keep_fraction = k;
     }
     ga.max_generations = d.max_generations.unwrap_or(ga.max_generations);
+    at_most("max_generations", ga.max_generations, MAX_GENERATIONS)?;
     ga.stall_generations = d.stall_generations.unwrap_or(ga.stall_generations).max(1);
     s.ga = ga;
     s.seed = d.seed.unwrap_or(s.seed);
@@ -750,9 +877,11 @@ fn design(d: RawDesign) -> std::result::Result<(DesignSettings, DesignReport), S
         if g < 4 {
             return Err(format!("peak_grid = {g}: give at least 4 intervals per band"));
         }
+        at_most("peak_grid", g, MAX_PEAK_GRID)?;
         s.peak_grid = g;
     }
     s.j1_evaluations = d.j1_evaluations.unwrap_or(s.j1_evaluations);
+    at_most("j1_evaluations", s.j1_evaluations, MAX_GENERATIONS)?;
     let methods = d.methods.unwrap_or_else(|| DEFAULT_METHODS.to_vec());
     if methods.is_empty() || methods.contains(&TuningName::Manual) {
         return Err("methods: list one or more design methods (\"manual\" is not one)".into());
@@ -763,9 +892,15 @@ fn design(d: RawDesign) -> std::result::Result<(DesignSettings, DesignReport), S
     if frf_points < 2 {
         return Err(format!("frf_points = {frf_points}: give at least 2"));
     }
+    at_most("frf_points", frf_points, MAX_FRF_POINTS)?;
     let family_multipliers = d.family_multipliers.unwrap_or_else(|| vec![1.0, 2.0, 3.0, 4.0]);
     if let Some(m) = family_multipliers.iter().find(|m| !(m.is_finite() && **m > 0.0)) {
         return Err(format!("family_multipliers: {m} must be positive"));
+    }
+    at_most("family_multipliers' length", family_multipliers.len(), MAX_FAMILY)?;
+    no_duplicates("family_multipliers", &family_multipliers)?;
+    if let Some(m) = methods.iter().enumerate().find(|(i, m)| methods[..*i].contains(m)).map(|(_, m)| m) {
+        return Err(format!("methods lists {:?} twice", m.label()));
     }
     Ok((s, DesignReport { methods, frf_max_hz, frf_points, family_multipliers }))
 }
@@ -777,16 +912,25 @@ fn range_values(key: &str, r: RawRange) -> std::result::Result<Vec<f64>, String>
             if count == 0 {
                 return Err(format!("{key}: count = 0 gives no points"));
             }
+            if count > MAX_SWEEP_POINTS {
+                return Err(format!("{key}: count = {count} is above the limit of {MAX_SWEEP_POINTS} points"));
+            }
             if count == 1 {
                 vec![start]
             } else {
-                (0..count).map(|i| start + (stop - start) * i as f64 / (count - 1) as f64).collect()
+                (0..count)
+                    .map(|i| crate::numbers::tidy(start + (stop - start) * i as f64 / (count - 1) as f64))
+                    .collect()
             }
         }
     };
     if values.is_empty() {
         return Err(format!("{key} is empty"));
     }
+    if values.len() > MAX_SWEEP_POINTS {
+        return Err(format!("{key}: {} values, above the limit of {MAX_SWEEP_POINTS}", values.len()));
+    }
+    no_duplicates(key, &values)?;
     if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
         return Err(format!("{key}: mass ratio {v} must be positive"));
     }
@@ -806,7 +950,7 @@ fn sweep(raw: Option<RawSweep>, absorbers: &[AbsorberSpec]) -> std::result::Resu
             (Some(r), Some(_)) => ratios.push((i, range_values(key, r)?)),
             (Some(_), None) => return Err(format!("{key} needs absorber #{} given by mass_ratio", i + 1)),
             (None, Some(mu)) if !given => {
-                ratios.push((i, (0..31).map(|k| mu * (1.0 + 3.0 * k as f64 / 30.0)).collect()))
+                ratios.push((i, (0..31).map(|k| crate::numbers::tidy(mu * (1.0 + 3.0 * k as f64 / 30.0))).collect()))
             }
             (None, _) => {}
         }
@@ -815,12 +959,39 @@ fn sweep(raw: Option<RawSweep>, absorbers: &[AbsorberSpec]) -> std::result::Resu
     if designs.is_empty() || designs.contains(&TuningName::Manual) {
         return Err("designs: list one or more design methods (\"manual\" is not one)".into());
     }
+    if let Some(d) = designs.iter().enumerate().find(|(i, d)| designs[..*i].contains(d)).map(|(_, d)| d) {
+        return Err(format!("designs lists {:?} twice", d.label()));
+    }
     let scales = raw.scales.unwrap_or_else(|| vec![1.0]);
     if scales.is_empty() {
         return Err("scales is empty".into());
     }
+    if scales.len() > MAX_SCALES {
+        return Err(format!("scales: {} values, above the limit of {MAX_SCALES}", scales.len()));
+    }
+    no_duplicates("scales", &scales)?;
     if let Some(s) = scales.iter().find(|s| !(s.is_finite() && **s > 0.0)) {
         return Err(format!("scales: {s} must be positive"));
     }
-    Ok(SweepSettings { ratios, mode: raw.mode.unwrap_or(SweepMode::Lines), designs, scales })
+    let mode = raw.mode.unwrap_or(SweepMode::Lines);
+    let points: f64 = match mode {
+        SweepMode::Lines => ratios.iter().map(|(_, v)| v.len() as f64).sum(),
+        SweepMode::Grid => ratios.iter().map(|(_, v)| v.len() as f64).product(),
+    };
+    if points > MAX_SWEEP_POINTS as f64 {
+        return Err(format!(
+            "the sweep has {points:.0} points, above the limit of {MAX_SWEEP_POINTS}: give fewer values"
+        ));
+    }
+    Ok(SweepSettings { ratios, mode, designs, scales })
+}
+
+/// Refuses a list in which a value appears twice (its rows and files would collide).
+fn no_duplicates(key: &str, values: &[f64]) -> std::result::Result<(), String> {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    match sorted.windows(2).find(|w| w[0] == w[1]) {
+        Some(w) => Err(format!("{key} lists {} twice", w[0])),
+        None => Ok(()),
+    }
 }

@@ -7,7 +7,7 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::app::{check_bands, load_records, J1Evaluator};
+use crate::app::{check_records, check_work, in_scenario, runs_of_design, J1Evaluator};
 use crate::design::Designer;
 use crate::error::{Error, Result};
 use crate::model::{Absorber, Structure};
@@ -55,6 +55,10 @@ pub struct SweepRow {
     pub frf_cost: Option<f64>,
     /// `ok`, or the error that stopped this row.
     pub status: String,
+    /// Estimated relative step error of J1 and the peaks (-).
+    pub j1_error_estimate: Option<f64>,
+    /// What makes the row doubtful (step accuracy, plausibility), `; `-separated; empty if nothing.
+    pub warnings: String,
 }
 
 impl SweepRow {
@@ -151,6 +155,8 @@ fn run_job(
         max_pendulum_angle_deg: None,
         frf_cost: None,
         status: "ok".into(),
+        j1_error_estimate: None,
+        warnings: String::new(),
     };
     // Every point's GA runs from the scenario's own seed: a row is what a single run of that
     // point gives, whatever thread computed it.
@@ -176,8 +182,10 @@ fn run_job(
                             r.peak_x2_m = Some(s.peak_m);
                             r.peak_x2_uncontrolled_m = Some(s.peak_uncontrolled_m);
                             r.max_pendulum_angle_deg = s.max_pendulum_angle_deg;
+                            r.j1_error_estimate = s.j1_error_estimate;
+                            r.warnings = s.warnings.join("; ");
                         }
-                        Err(e) => r.status = e.to_string().replace(['\n', ','], ";"),
+                        Err(e) => r.status = e.to_string(),
                     }
                 }
             }
@@ -197,23 +205,57 @@ pub struct SweepHooks<'a> {
     pub progress: &'a (dyn Fn(usize, usize) + Sync),
 }
 
-/// Runs the scenario's sweep (or one shard of it). Rows come in point, design, scale, record
-/// order; the jobs (point, design) already in `hooks.done` are taken from there.
-pub fn sweep_with(scenario: &Scenario, shard: Option<Shard>, hooks: SweepHooks) -> Result<Vec<SweepRow>> {
+/// The fingerprint of a sweep: SHA-256 over the program version, the scenario's text and
+/// every record as read (name, step, samples), which is everything a row depends on. A journal
+/// or shard with another fingerprint was made by another sweep.
+pub fn fingerprint(scenario: &Scenario, records: &[GroundMotion]) -> String {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    h.update(format!("seismic {}\n", env!("CARGO_PKG_VERSION")));
+    h.update(scenario.text.as_bytes());
+    for (g, spec) in records.iter().zip(&scenario.records) {
+        h.update(spec.name.as_bytes());
+        h.update([0]);
+        h.update(g.dt_s().to_le_bytes());
+        for v in g.samples_m_s2() {
+            h.update(v.to_le_bytes());
+        }
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Checks a sweep before any work: something to vary, the records, the work budget.
+pub fn check_sweep(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> {
     if scenario.sweep.ratios.is_empty() {
         return Err(Error::Scenario {
             path: scenario.path.clone(),
             message: "[sweep] nothing to vary: give mu1 or mu2 (absorbers given by mass_ratio)".into(),
         });
     }
-    let records = load_records(scenario)?;
-    check_bands(scenario, &records)?;
+    check_records(scenario, records)?;
+    let jobs = (points(scenario).len() * scenario.sweep.designs.len()) as f64;
+    let rules: Vec<Vec<TuningName>> = scenario.sweep.designs.iter().map(|d| vec![*d]).collect();
+    let searches = runs_of_design(scenario, &rules) * points(scenario).len() as f64;
+    check_work(scenario, records, jobs * scenario.sweep.scales.len() as f64 + searches)
+        .map_err(|e| in_scenario(scenario, e))
+}
+
+/// Runs the scenario's sweep (or one shard of it) on records read by
+/// [`crate::app::load_records`]. Rows come in point, design, scale, record order; the jobs
+/// (point, design) already in `hooks.done` are taken from there.
+pub fn sweep_with(
+    scenario: &Scenario,
+    records: &[GroundMotion],
+    shard: Option<Shard>,
+    hooks: SweepHooks,
+) -> Result<Vec<SweepRow>> {
+    check_sweep(scenario, records)?;
     let a = &scenario.analysis;
     let bare = Structure::bare(&scenario.building, a.gravity_m_s2)?;
     let scaled: Vec<(f64, Vec<GroundMotion>)> =
         scenario.sweep.scales.iter().map(|&s| (s, records.iter().map(|g| g.scaled(s)).collect())).collect();
     let evaluators: Vec<(f64, J1Evaluator)> =
-        scaled.iter().map(|(s, recs)| (*s, J1Evaluator::new(&bare, recs, a))).collect();
+        scaled.iter().map(|(s, recs)| (*s, J1Evaluator::new(&bare, recs, a, scenario.storey_height_m))).collect();
     let names: Vec<String> = scenario.records.iter().map(|r| r.name.clone()).collect();
     let selected: Vec<SweepPoint> =
         points(scenario).into_iter().filter(|p| shard.is_none_or(|s| p.index % s.count == s.index - 1)).collect();
@@ -244,13 +286,14 @@ pub fn sweep_with(scenario: &Scenario, shard: Option<Shard>, hooks: SweepHooks) 
     Ok(rows.into_iter().flatten().collect())
 }
 
-/// [`sweep_with`] from scratch, reporting progress only.
+/// [`sweep_with`] from scratch, reading the records and reporting progress only.
 pub fn sweep(
     scenario: &Scenario,
     shard: Option<Shard>,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Vec<SweepRow>> {
-    sweep_with(scenario, shard, SweepHooks { done: Vec::new(), finished: &|_| {}, progress })
+    let records = crate::app::load_records(scenario)?;
+    sweep_with(scenario, &records, shard, SweepHooks { done: Vec::new(), finished: &|_| {}, progress })
 }
 
 /// Joins shard tables into the table one unsharded run writes: every expected row exactly once,

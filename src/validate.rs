@@ -235,7 +235,16 @@ fn convergence(s: &Scenario) -> Result<Vec<f64>> {
 /// Computes the whole report. `peer` is the JSON that `peer/opensees_linear.py --json` writes.
 pub fn validate(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
     let mut checks = Vec::new();
-    table_3(s, &mut checks)?;
+    let paper = app::is_paper_case(s);
+    if paper {
+        table_3(s, &mut checks)?;
+    }
+    if peer.is_some() && !paper {
+        return Err(Error::Scenario {
+            path: s.path.clone(),
+            message: "--peer: the OpenSees peer models the paper's case only (its building and two absorbers)".into(),
+        });
+    }
     let linear = run_with(s, IntegratorName::Newmark, PendulumModel::Linear)?;
     let exact = run_with(s, IntegratorName::Exact, PendulumModel::Linear)?;
     compare_runs(
@@ -246,10 +255,8 @@ pub fn validate(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
         &mut checks,
     );
     if let Some(path) = peer {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Record {
-            source_name: path.display().to_string(),
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES)
+            .map_err(|message| Error::Record { source_name: path.display().to_string(), message })?;
         let json: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| Error::Record { source_name: path.display().to_string(), message: e.to_string() })?;
         for r in &linear {

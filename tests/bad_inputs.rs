@@ -74,8 +74,8 @@ fn a_record_past_the_size_limit_is_refused_unread() {
     let dir = common::scratch("huge");
     let path = dir.join("huge.txt");
     let f = std::fs::File::create(&path).unwrap();
-    f.set_len(app::MAX_RECORD_BYTES + 1).unwrap(); // sparse: nothing is written
+    f.set_len(seismic::input::MAX_INPUT_BYTES + 1).unwrap(); // sparse: nothing is written
     let err = load(path.to_str().unwrap(), "").unwrap_err();
-    assert!(err.ends_with("the file is 256 MiB, above the 256 MiB limit for a record"), "{err}");
+    assert!(err.ends_with("the file is 256 MiB or more, above the 256 MiB limit for an input file"), "{err}");
     let _ = std::fs::remove_file(&path);
 }

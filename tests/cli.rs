@@ -65,8 +65,13 @@ fn run_writes_summary_and_histories() {
     assert!((peak_norm - 1.0).abs() < 1e-3, "{peak_norm}");
     assert!(rows.iter().all(|r| (r[7] - r[3] / rec["peak_x2_uncontrolled_m"].as_f64().unwrap()).abs() < 1e-5));
     assert!(peak_unc <= rec["peak_x2_uncontrolled_m"].as_f64().unwrap() * (1.0 + 1e-6));
-    // Nothing half-written is left behind.
-    assert!(std::fs::read_dir(&out).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().starts_with('.')));
+    // Nothing half-written is left behind: the one hidden file is the run's manifest.
+    let hidden: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert_eq!(hidden, vec![".seismic-run.manifest.json".to_string()]);
 }
 
 #[test]

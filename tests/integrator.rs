@@ -289,6 +289,8 @@ fn a_failed_step_is_retried_with_sub_steps_and_the_run_completes() {
     // cannot converge, their halves can (OpenSees-style sub-stepping).
     let mut s = scenario("kobe");
     s.records[0].scale = 3.0;
+    // At the starting step alone: the step control's finer runs converge without retries.
+    s.analysis.error_estimate = false;
     let reference = app::run(&s).unwrap().records.remove(0);
     s.analysis.newmark.newton.max_iterations = 1;
     s.analysis.newmark.newton.tolerance = 1e-12;

@@ -135,7 +135,7 @@ fn malformed_records_are_clear_errors() {
         (
             "% Acc. in cm/sec^2 and dt=0.005 sec.\n1\n2\n".into(),
             ReadOptions { units: Some(AccelerationUnits::G), ..ReadOptions::default() },
-            "the scenario gives units = G",
+            "the scenario gives units = \"g\" but the file says \"cm/s2\"",
         ),
         ("time,acc (g)\n0,0\n0.02,0.1\n0.05,0.2\n".into(), ReadOptions::default(), "not evenly spaced at row 3"),
         ("time,acc (g)\n0,0\n0,0.1\n".into(), ReadOptions::default(), "does not increase"),

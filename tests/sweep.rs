@@ -191,8 +191,8 @@ fn a_grid_sweep_covers_the_product_and_draws_heat_maps() {
     pairs.sort_by(|a, b| a.partial_cmp(b).unwrap());
     pairs.dedup();
     assert_eq!(pairs, vec![(0.12, 0.052), (0.12, 0.104), (0.24, 0.052), (0.24, 0.104)]);
-    let files = seismic::output::sweep_files(&s, &rows, Path::new("out")).unwrap();
-    let names: Vec<String> = files.iter().map(|(p, _)| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
+    let files = seismic::output::sweep_files(&s, &rows, "fingerprint").unwrap();
+    let names: Vec<String> = files.iter().map(|(p, _)| p.clone()).collect();
     assert!(names.contains(&"j1_heatmap_kobe_fixed-points.svg".to_string()), "{names:?}");
     let pivot = files.iter().find(|(p, _)| p.ends_with("j1_pivot_kobe_fixed-points.csv")).unwrap();
     let text = String::from_utf8(pivot.1.clone()).unwrap();
@@ -248,11 +248,18 @@ fn an_interrupted_sweep_resumes_without_losing_rows() {
 #[test]
 fn two_runs_cannot_share_an_output_folder() {
     let dir = common::scratch("lock");
-    // Process 1 (init) is always alive: its lock holds.
-    std::fs::write(dir.join(".seismic.lock"), "1\n").unwrap();
+    // Another process holds the folder's advisory lock (this test process, on its own open file).
+    let lock = std::fs::File::create(dir.join(".seismic.lock")).unwrap();
+    lock.try_lock().unwrap();
     let bin = env!("CARGO_BIN_EXE_seismic");
     let st = Command::new(bin).args(["run", "scenarios/kobe.toml", "--out", dir.to_str().unwrap()]).output().unwrap();
     assert!(!st.status.success());
-    assert!(String::from_utf8_lossy(&st.stderr).contains("another run (process 1) is writing here"));
+    let stderr = String::from_utf8_lossy(&st.stderr);
+    assert!(stderr.contains("another seismic run is writing here"), "{stderr}");
     assert!(!dir.join("summary.json").exists());
+    // A lock file nobody holds (left by a killed run, or written by hand) is no obstacle.
+    drop(lock);
+    std::fs::write(dir.join(".seismic.lock"), "1\n").unwrap();
+    let st = Command::new(bin).args(["run", "scenarios/kobe.toml", "--out", dir.to_str().unwrap()]).output().unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
 }

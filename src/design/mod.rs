@@ -160,7 +160,7 @@ impl<'a> Designer<'a> {
             .iter()
             .map(|spec| {
                 let context = |e: Error| match e {
-                    Error::Model(m) => Error::Model(format!("absorber #{}: {m}", spec.index)),
+                    Error::Model(m) => Error::Model(format!("[[absorbers]] #{}: {m}", spec.index)),
                     other => other,
                 };
                 let manual_frequency = |m: f64| {
@@ -171,7 +171,10 @@ impl<'a> Designer<'a> {
                     (Some(m), _) => m,
                     (None, MassSpec::Kilograms(m)) => nearest_mode(&modes.omega_rad_s, manual_frequency(m)),
                     (None, MassSpec::Ratio(_)) => {
-                        return Err(Error::Model(format!("absorber #{}: a mass ratio needs a target mode", spec.index)))
+                        return Err(Error::Model(format!(
+                            "[[absorbers]] #{}: a mass ratio needs a target mode",
+                            spec.index
+                        )))
                     }
                 };
                 let m_eq = modes.equivalent_mass(building.masses_kg(), mode, spec.floor).map_err(context)?;
@@ -307,7 +310,7 @@ impl<'a> Designer<'a> {
                     _ => self.absorber(i, tunings[i]),
                 };
                 absorber.validate(self.building.storey_count()).map_err(|e| match e {
-                    Error::Model(m) => Error::Model(format!("absorber #{}: {m}", i + 1)),
+                    Error::Model(m) => Error::Model(format!("[[absorbers]] #{}: {m}", i + 1)),
                     other => other,
                 })?;
                 Ok(DesignedAbsorber {

@@ -5,6 +5,9 @@ use crate::error::{Error, Result};
 /// Longest pendulum accepted, m: beyond anything built (the largest building pendulums are a
 /// few tens of metres); a longer one is a units slip or a detuned design.
 pub const MAX_PENDULUM_LENGTH_M: f64 = 100.0;
+/// Shortest pendulum accepted, m: shorter ones leave the mass matrix singular to working
+/// precision (its angle term m R² vanishes beside the floor masses).
+pub const MIN_PENDULUM_LENGTH_M: f64 = 1e-3;
 
 /// What kind of absorber, with its physical parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,6 +56,11 @@ impl Absorber {
         }
         if !(damp.is_finite() && damp >= 0.0) {
             return bad(format!("{} {damp} {} must be non-negative", names.2, names.3));
+        }
+        if matches!(self.kind, AbsorberKind::Pendulum { .. }) && stiff < MIN_PENDULUM_LENGTH_M {
+            return bad(format!(
+                "pendulum length {stiff} m is shorter than anything physical (limit {MIN_PENDULUM_LENGTH_M} m)"
+            ));
         }
         if matches!(self.kind, AbsorberKind::Pendulum { .. }) && stiff > MAX_PENDULUM_LENGTH_M {
             return bad(format!(

@@ -79,6 +79,17 @@ fn terms(absorbers: &[Absorber], floors: usize, g: f64) -> Vec<Term> {
         .collect()
 }
 
+/// Checks every absorber, naming the first bad one by its 1-based position.
+fn validate_all(absorbers: &[Absorber], floors: usize) -> Result<()> {
+    for (i, a) in absorbers.iter().enumerate() {
+        a.validate(floors).map_err(|e| match e {
+            crate::error::Error::Model(m) => crate::error::Error::Model(format!("[[absorbers]] #{}: {m}", i + 1)),
+            other => other,
+        })?;
+    }
+    Ok(())
+}
+
 impl Structure {
     /// Assembles the model; checks every absorber against the building.
     pub fn new(
@@ -87,9 +98,7 @@ impl Structure {
         pendulum: PendulumModel,
         gravity_m_s2: f64,
     ) -> Result<Self> {
-        for a in &absorbers {
-            a.validate(building.storey_count())?;
-        }
+        validate_all(&absorbers, building.storey_count())?;
         Ok(Self {
             floor_masses_kg: building.masses_kg().to_vec(),
             stiffness: building.stiffness_matrix(),
@@ -108,9 +117,7 @@ impl Structure {
 
     /// The same building with `absorbers` (replacing any it had) and pendulum equations `pendulum`.
     pub fn with_absorbers(&self, absorbers: Vec<Absorber>, pendulum: PendulumModel) -> Result<Self> {
-        for a in &absorbers {
-            a.validate(self.floor_count())?;
-        }
+        validate_all(&absorbers, self.floor_count())?;
         Ok(Self {
             terms: terms(&absorbers, self.floor_count(), self.gravity_m_s2),
             absorbers,

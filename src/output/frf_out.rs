@@ -2,7 +2,6 @@
 //! their GA histories (paper Figs. 8-13).
 
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
 
 use super::svg::{line_chart, Chart, Series};
 use crate::app::FrfReport;
@@ -25,7 +24,7 @@ fn columns_csv(name: &str, header: &[String], columns: &[&[f64]]) -> Result<Vec<
 }
 
 /// Every file of an FRF report: (path, bytes).
-pub fn frf_files(r: &FrfReport, dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
+pub fn frf_files(r: &FrfReport) -> Result<Vec<(String, Vec<u8>)>> {
     let f = &r.frequencies_hz;
     let floor = r.response_floor;
     let y_label = format!("floor {floor} amplitude ratio |X_abs / X_g| (-)");
@@ -34,7 +33,7 @@ pub fn frf_files(r: &FrfReport, dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
     header.extend(r.designs.iter().map(|(l, _)| l.clone()));
     let mut cols: Vec<&[f64]> = vec![f, &r.bare];
     cols.extend(r.designs.iter().map(|(_, c)| c.as_slice()));
-    files.push((dir.join("frf.csv"), columns_csv("frf.csv", &header, &cols)?));
+    files.push(("frf.csv".to_string(), columns_csv("frf.csv", &header, &cols)?));
     let mut series = vec![Series { name: "bare building".into(), x: f, y: &r.bare }];
     series.extend(r.designs.iter().map(|(l, c)| Series { name: l.clone(), x: f, y: c }));
     let chart = Chart {
@@ -42,7 +41,7 @@ pub fn frf_files(r: &FrfReport, dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
         x_label: "frequency (Hz)",
         y_label: &y_label,
     };
-    files.push((dir.join("frf.svg"), line_chart(&chart, &series).into_bytes()));
+    files.push(("frf.svg".to_string(), line_chart(&chart, &series).into_bytes()));
     for fam in &r.families {
         let stem = format!("frf_mu{}_{}", fam.absorber, fam.method.label());
         let labels: Vec<String> = fam.mass_ratios.iter().map(|m| format!("mu{}={m:.4}", fam.absorber)).collect();
@@ -50,12 +49,12 @@ pub fn frf_files(r: &FrfReport, dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
         header.extend(labels.iter().cloned());
         let mut cols: Vec<&[f64]> = vec![f, &r.bare];
         cols.extend(fam.curves.iter().map(|c| c.as_slice()));
-        files.push((dir.join(format!("{stem}.csv")), columns_csv(&stem, &header, &cols)?));
+        files.push((format!("{stem}.csv"), columns_csv(&stem, &header, &cols)?));
         let mut series = vec![Series { name: "bare building".into(), x: f, y: &r.bare }];
         series.extend(labels.iter().zip(&fam.curves).map(|(l, c)| Series { name: l.clone(), x: f, y: c }));
         let title = format!("{} design as mu{} varies (paper Figs. 9-12)", fam.method.label(), fam.absorber);
         let chart = Chart { title: &title, x_label: "frequency (Hz)", y_label: &y_label };
-        files.push((dir.join(format!("{stem}.svg")), line_chart(&chart, &series).into_bytes()));
+        files.push((format!("{stem}.svg"), line_chart(&chart, &series).into_bytes()));
         if fam.histories.iter().any(|h| !h.is_empty()) {
             let stem = format!("ga_history_mu{}", fam.absorber);
             let gens: Vec<Vec<f64>> =
@@ -66,7 +65,7 @@ pub fn frf_files(r: &FrfReport, dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
             header.extend(labels.iter().map(|l| format!("best_cost_{l}")));
             let mut cols: Vec<&[f64]> = vec![&longest];
             cols.extend(best.iter().map(|b| b.as_slice()));
-            files.push((dir.join(format!("{stem}.csv")), columns_csv(&stem, &header, &cols)?));
+            files.push((format!("{stem}.csv"), columns_csv(&stem, &header, &cols)?));
             let series: Vec<Series> = labels
                 .iter()
                 .zip(gens.iter().zip(&best))
@@ -74,7 +73,7 @@ pub fn frf_files(r: &FrfReport, dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
                 .collect();
             let title = format!("GA cost history per generation as mu{} varies (paper Fig. 13)", fam.absorber);
             let chart = Chart { title: &title, x_label: "generation", y_label: "best cost, paper Eq. 16 (-)" };
-            files.push((dir.join(format!("{stem}.svg")), line_chart(&chart, &series).into_bytes()));
+            files.push((format!("{stem}.svg"), line_chart(&chart, &series).into_bytes()));
         }
     }
     Ok(files)

@@ -1,7 +1,11 @@
-//! Crash safety for long sweeps: a lock that keeps two runs out of one folder, and a journal of
-//! finished rows from which an interrupted sweep (SIGINT, SIGTERM, a killed job) resumes.
+//! Crash safety for long sweeps: a journal of finished rows from which an interrupted sweep
+//! (SIGINT, SIGTERM, a killed job) resumes. The journal is CSV written by the csv crate (names
+//! with commas, quotes or line breaks survive), synced after every job; a last row cut by a
+//! kill (no line end after it) is dropped on reading. Its first line holds the sweep's
+//! fingerprint: a journal of another sweep, or of the same one before a record file changed,
+//! is not resumed from.
 
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -9,56 +13,8 @@ use std::sync::Mutex;
 use crate::error::{Error, Result};
 use crate::sweep::SweepRow;
 
-/// An exclusive claim on an output folder, released when dropped (re-entrant within a process).
-#[derive(Debug)]
-pub struct DirLock {
-    path: PathBuf,
-    owned: bool,
-}
-
-impl DirLock {
-    /// Takes the folder's lock (`.seismic.lock`, holding the owner's process id); fails while
-    /// another live run holds it, and takes over a lock left by a process that no longer exists.
-    pub fn acquire(dir: &Path) -> Result<Self> {
-        std::fs::create_dir_all(dir).map_err(|e| fail(dir, e))?;
-        let path = dir.join(".seismic.lock");
-        for _ in 0..2 {
-            match OpenOptions::new().write(true).create_new(true).open(&path) {
-                Ok(mut f) => {
-                    writeln!(f, "{}", std::process::id()).map_err(|e| fail(&path, e))?;
-                    return Ok(Self { path, owned: true });
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
-                    let owner = std::fs::read_to_string(&path).ok().and_then(|t| t.trim().parse::<u32>().ok());
-                    if owner == Some(std::process::id()) {
-                        return Ok(Self { path, owned: false });
-                    }
-                    let alive = owner.is_some_and(|pid| Path::new(&format!("/proc/{pid}")).exists());
-                    if alive {
-                        return Err(Error::Output {
-                            path: dir.to_path_buf(),
-                            message: format!(
-                                "another run (process {}) is writing here; wait for it or use another --out",
-                                owner.unwrap_or(0)
-                            ),
-                        });
-                    }
-                    let _ = std::fs::remove_file(&path);
-                }
-                Err(e) => return Err(fail(&path, e)),
-            }
-        }
-        Err(Error::Output { path, message: "cannot take the folder's lock".into() })
-    }
-}
-
-impl Drop for DirLock {
-    fn drop(&mut self) {
-        if self.owned {
-            let _ = std::fs::remove_file(&self.path);
-        }
-    }
-}
+/// File name of the journal inside the output folder.
+pub const JOURNAL_FILE: &str = ".sweep_journal.csv";
 
 /// Finished sweep rows, appended and synced as each job ends.
 #[derive(Debug)]
@@ -69,21 +25,13 @@ pub struct Journal {
 
 impl Journal {
     /// Opens `dir/.sweep_journal.csv` for a sweep identified by `fingerprint`; returns the rows a
-    /// previous run of the same sweep finished (an unreadable last line, cut by a kill, is dropped).
+    /// previous run of the same sweep finished.
     pub fn open(dir: &Path, fingerprint: &str) -> Result<(Self, Vec<SweepRow>)> {
-        let path = dir.join(".sweep_journal.csv");
-        let header = format!("# seismic sweep journal {fingerprint}");
-        let mut done = Vec::new();
-        if let Ok(text) = std::fs::read_to_string(&path) {
-            let mut lines = text.lines();
-            if lines.next() == Some(header.as_str()) {
-                let body: String = lines.collect::<Vec<_>>().join("\n");
-                let mut reader = csv::ReaderBuilder::new().has_headers(false).from_reader(body.as_bytes());
-                done = reader.deserialize().map_while(|r| r.ok()).collect();
-            }
-        }
+        let path = dir.join(JOURNAL_FILE);
+        let header = format!("# seismic sweep journal {fingerprint}\n");
+        let done = std::fs::read(&path).map(|bytes| rows_of(&bytes, &header)).unwrap_or_default();
         let mut file = File::create(&path).map_err(|e| fail(&path, e))?;
-        writeln!(file, "{header}").map_err(|e| fail(&path, e))?;
+        file.write_all(header.as_bytes()).map_err(|e| fail(&path, e))?;
         let journal = Self { path, file: Mutex::new(file) };
         journal.append(&done)?;
         Ok((journal, done))
@@ -109,6 +57,73 @@ impl Journal {
     }
 }
 
+/// The whole rows of a journal's bytes, when its first line is `header`: everything up to the
+/// last line end (a cut last row has none), read until the first unreadable row.
+fn rows_of(bytes: &[u8], header: &str) -> Vec<SweepRow> {
+    let Some(body) = bytes.strip_prefix(header.as_bytes()) else { return Vec::new() };
+    let whole = body.iter().rposition(|&b| b == b'\n').map_or(&body[..0], |end| &body[..=end]);
+    let mut reader = csv::ReaderBuilder::new().has_headers(false).from_reader(whole);
+    reader.deserialize().map_while(|r| r.ok()).collect()
+}
+
 fn fail(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Output { path: path.to_path_buf(), message: e.to_string() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(record: &str, status: &str) -> SweepRow {
+        SweepRow {
+            point: 3,
+            line: "mu1".into(),
+            record: record.into(),
+            design: "ga".into(),
+            mu1: Some(0.12),
+            mu2: Some(0.052),
+            scale: 1.0,
+            j1: Some(0.9),
+            peak_x2_m: Some(0.1),
+            peak_x2_uncontrolled_m: Some(0.11),
+            max_pendulum_angle_deg: Some(30.0),
+            frf_cost: Some(3.3),
+            status: status.into(),
+            j1_error_estimate: Some(1e-4),
+            warnings: String::new(),
+        }
+    }
+
+    fn bytes_of(rows: &[SweepRow]) -> Vec<u8> {
+        let mut w = csv::WriterBuilder::new().has_headers(false).from_writer(Vec::new());
+        rows.iter().for_each(|r| w.serialize(r).unwrap());
+        w.into_inner().unwrap()
+    }
+
+    #[test]
+    fn a_torn_last_row_is_dropped() {
+        let header = "# seismic sweep journal f\n";
+        let whole = bytes_of(&[row("a", "ok"), row("b", "ok")]);
+        let mut text = header.as_bytes().to_vec();
+        text.extend_from_slice(&whole[..whole.len() - 2]); // "...,o" with no line end
+        assert_eq!(rows_of(&text, header), vec![row("a", "ok")]);
+        text.extend_from_slice(&whole[whole.len() - 2..]);
+        assert_eq!(rows_of(&text, header).len(), 2);
+    }
+
+    #[test]
+    fn names_with_line_breaks_commas_and_quotes_survive() {
+        let header = "# seismic sweep journal f\n";
+        let rows = vec![row("two\nlines, \"quoted\"\r\n", "line 3: \"x\", bad")];
+        let mut text = header.as_bytes().to_vec();
+        text.extend_from_slice(&bytes_of(&rows));
+        assert_eq!(rows_of(&text, header), rows);
+    }
+
+    #[test]
+    fn another_sweeps_journal_is_not_resumed() {
+        let mut text = b"# seismic sweep journal other\n".to_vec();
+        text.extend_from_slice(&bytes_of(&[row("a", "ok")]));
+        assert!(rows_of(&text, "# seismic sweep journal f\n").is_empty());
+    }
 }

@@ -3,6 +3,7 @@
 
 mod csv_out;
 mod design_out;
+mod folder;
 mod frf_out;
 pub mod journal;
 mod json;
@@ -14,86 +15,78 @@ pub use csv_out::history_csv;
 pub use design_out::{design_csv, design_json, design_table, ga_history_csv};
 pub use frf_out::{frf_files, frf_summary};
 pub use json::summary_json;
-pub use sweep_out::{read_sweep_table, sweep_files, sweep_table, sweep_table_csv};
+pub use sweep_out::{read_shard, read_sweep_table, sweep_files, sweep_table, sweep_table_csv};
 pub use table::run_table;
 
-use std::io::Write;
+pub use folder::OutputDir;
+
 use std::path::{Path, PathBuf};
 
 use crate::app::{DesignComparison, FrfReport, RunReport};
-use crate::error::{Error, Result};
+use crate::error::Result;
 
-/// Writes `summary.json` and one `<record>.csv` per record into `dir`; returns the paths.
-pub fn write_run(report: &RunReport, dir: &Path) -> Result<Vec<PathBuf>> {
-    let mut files = vec![(dir.join("summary.json"), summary_json(report)?)];
+/// Writes `summary.json` and one `<record>.csv` per record into `out`; returns the paths.
+pub fn write_run(report: &RunReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
+    let mut files = vec![("summary.json".to_string(), summary_json(report)?)];
     for (i, r) in report.records.iter().enumerate() {
-        files.push((dir.join(format!("{}.csv", r.name)), history_csv(report, i)?));
+        files.push((format!("{}.csv", r.name), history_csv(report, i)?));
     }
-    write_all(dir, &files)?;
-    Ok(files.into_iter().map(|(p, _)| p).collect())
+    out.commit("run", files)
 }
 
-/// Writes `design.json`, `design.csv` and, where a GA ran, `ga_history.csv` into `dir`.
-pub fn write_design(c: &DesignComparison, dir: &Path) -> Result<Vec<PathBuf>> {
-    let mut files = vec![(dir.join("design.json"), design_json(c)?), (dir.join("design.csv"), design_csv(c)?)];
+/// Writes `design.json`, `design.csv` and, where a GA ran, `ga_history.csv` into `out`.
+pub fn write_design(c: &DesignComparison, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
+    let mut files = vec![("design.json".to_string(), design_json(c)?), ("design.csv".to_string(), design_csv(c)?)];
     if let Some((_, d)) = c.designs.iter().find(|(_, d)| !d.ga_history.is_empty()) {
-        files.push((dir.join("ga_history.csv"), ga_history_csv(&d.ga_history)?));
+        files.push(("ga_history.csv".to_string(), ga_history_csv(&d.ga_history)?));
     }
-    write_all(dir, &files)?;
-    Ok(files.into_iter().map(|(p, _)| p).collect())
+    out.commit("design", files)
 }
 
-/// Writes the curves, families and GA histories of `seismic frf` into `dir`.
-pub fn write_frf(r: &FrfReport, dir: &Path) -> Result<Vec<PathBuf>> {
-    let files = frf_files(r, dir)?;
-    write_all(dir, &files)?;
-    Ok(files.into_iter().map(|(p, _)| p).collect())
+/// Writes the curves, families and GA histories of `seismic frf` into `out`.
+pub fn write_frf(r: &FrfReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
+    let files = frf_files(r)?;
+    out.commit("frf", files)
 }
 
-/// Writes the sweep's table, pivots, plots and summary into `dir`.
+/// Writes the sweep's table, pivots, plots and summary into `out`.
 pub fn write_sweep(
     scenario: &crate::scenario::Scenario,
     rows: &[crate::sweep::SweepRow],
-    dir: &Path,
+    fingerprint: &str,
+    out: &mut OutputDir,
 ) -> Result<Vec<PathBuf>> {
-    let files = sweep_files(scenario, rows, dir)?;
-    write_all(dir, &files)?;
-    Ok(files.into_iter().map(|(p, _)| p).collect())
+    let files = sweep_files(scenario, rows, fingerprint)?;
+    out.commit("sweep", files)
 }
 
-/// Writes every file to a temporary name first, then renames them all into place, holding the
-/// folder's lock so that two runs cannot interleave their files.
-pub fn write_all(dir: &Path, files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
-    let _lock = journal::DirLock::acquire(dir)?;
-    let mut staged = Vec::with_capacity(files.len());
-    for (path, bytes) in files {
-        let tmp = temporary_name(path);
-        if let Err(e) = write_synced(&tmp, bytes) {
-            let _ = std::fs::remove_file(&tmp);
-            staged.iter().for_each(|(t, _): &(PathBuf, &PathBuf)| {
-                let _ = std::fs::remove_file(t);
+/// True when a file named `name` in an output folder may be written by some command for
+/// `scenario`: the reserved names of every command, and each record's history file.
+pub fn may_be_written(name: &str, scenario: &crate::scenario::Scenario) -> bool {
+    let path = Path::new(name);
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let ext = path.extension().map(|s| s.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+    let output_kind = ["csv", "json", "svg", "md", "html", "png"].contains(&ext.as_str());
+    (output_kind && crate::scenario::is_reserved_record_name(&stem))
+        || scenario.records.iter().any(|r| name == format!("{}.csv", r.name))
+}
+
+/// Refuses, before any work, an output folder `dir` in which an output of `scenario` could
+/// replace one of `inputs` (the files the run reads).
+pub fn check_inputs(dir: &Path, scenario: &crate::scenario::Scenario, inputs: &[PathBuf]) -> Result<()> {
+    for input in inputs {
+        let (Some(parent), Some(name)) = (input.parent(), input.file_name()) else { continue };
+        let parent = if parent.as_os_str().is_empty() { Path::new(".") } else { parent };
+        let name = name.to_string_lossy();
+        if folder::same_file(parent, dir) && may_be_written(&name, scenario) {
+            return Err(crate::error::Error::Output {
+                path: input.clone(),
+                message: format!(
+                    "is read by this run, and an output of the same name would replace it in {}: give another --out",
+                    dir.display()
+                ),
             });
-            return Err(out_error(path, e));
         }
-        staged.push((tmp, path));
-    }
-    for (tmp, path) in &staged {
-        std::fs::rename(tmp, path).map_err(|e| out_error(path, e))?;
     }
     Ok(())
-}
-
-fn temporary_name(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
-}
-
-fn write_synced(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let mut f = std::fs::File::create(path)?;
-    f.write_all(bytes)?;
-    f.sync_all()
-}
-
-fn out_error(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Output { path: path.to_path_buf(), message: e.to_string() }
 }

@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde_json::json;
 
@@ -33,6 +33,8 @@ pub fn sweep_table_csv(rows: &[SweepRow]) -> Result<Vec<u8>> {
             "max_pendulum_angle_deg",
             "frf_cost",
             "status",
+            "j1_error_estimate",
+            "warnings",
         ])
         .map_err(fail)?;
     }
@@ -42,8 +44,30 @@ pub fn sweep_table_csv(rows: &[SweepRow]) -> Result<Vec<u8>> {
 /// Reads a `j1_table.csv` written by a sweep (for `seismic merge`).
 pub fn read_sweep_table(path: &Path) -> Result<Vec<SweepRow>> {
     let fail = |m: String| Error::Record { source_name: path.display().to_string(), message: m };
-    let mut reader = csv::Reader::from_path(path).map_err(|e| fail(format!("cannot read: {e}")))?;
+    let bytes = crate::input::read_limited(path, crate::input::MAX_INPUT_BYTES).map_err(fail)?;
+    let mut reader = csv::Reader::from_reader(bytes.as_slice());
     reader.deserialize().enumerate().map(|(i, r)| r.map_err(|e| fail(format!("row {}: {e}", i + 2)))).collect()
+}
+
+/// The rows of a shard folder written by `seismic sweep --shard`, refused unless its
+/// `sweep.json` carries `fingerprint` (the same scenario text, records and program version)
+/// and its `j1_table.csv` holds the rows that `sweep.json` counts.
+pub fn read_shard(dir: &Path, fingerprint: &str) -> Result<Vec<SweepRow>> {
+    let fail = |m: String| Error::Record { source_name: dir.display().to_string(), message: m };
+    let summary = crate::input::read_text(&dir.join("sweep.json"), crate::input::MAX_INPUT_BYTES)
+        .map_err(|m| fail(format!("sweep.json {m}: is this a folder written by seismic sweep?")))?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&summary).map_err(|e| fail(format!("sweep.json is not valid JSON: {e}")))?;
+    if summary.get("fingerprint").and_then(|f| f.as_str()) != Some(fingerprint) {
+        return Err(fail(
+            "was written by another sweep (another scenario, changed records or another version of seismic): its fingerprint differs; rerun that shard".into(),
+        ));
+    }
+    let rows = read_sweep_table(&dir.join("j1_table.csv"))?;
+    if summary.get("rows").and_then(|r| r.as_u64()) != Some(rows.len() as u64) {
+        return Err(fail("j1_table.csv and sweep.json come from different runs; rerun that shard".into()));
+    }
+    Ok(rows)
 }
 
 fn scale_suffix(scenario: &Scenario, scale: f64) -> String {
@@ -81,9 +105,13 @@ fn pivot(rows: &[SweepRow], record: &str, design: &str, scale: f64) -> (Vec<f64>
     (mu1, mu2, cells)
 }
 
-/// Every file a sweep writes: the table, pivots, plots and `sweep.json`.
-pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], dir: &Path) -> Result<Vec<(PathBuf, Vec<u8>)>> {
-    let mut files = vec![(dir.join("j1_table.csv"), sweep_table_csv(rows)?)];
+/// Every file a sweep writes: the table, pivots, plots and `sweep.json` (which carries the
+/// sweep's `fingerprint`, so that `seismic merge` can refuse a foreign shard).
+pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) -> Result<Vec<(String, Vec<u8>)>> {
+    let mut files = vec![("j1_table.csv".to_string(), sweep_table_csv(rows)?)];
+    let grid = scenario.sweep.mode == SweepMode::Grid
+        && scenario.sweep.ratios.len() > 1
+        && scenario.sweep.ratios.iter().all(|(_, v)| v.len() > 1);
     let designs: Vec<&str> = scenario.sweep.designs.iter().map(|d| d.label()).collect();
     let mut summary = Vec::new();
     for spec in &scenario.records {
@@ -104,12 +132,12 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], dir: &Path) -> Result
                     }
                     text.push('\n');
                 }
-                files.push((dir.join(format!("j1_pivot_{record}_{design}{suffix}.csv")), text.into_bytes()));
-                if scenario.sweep.mode == SweepMode::Grid && mu1.len() > 1 && mu2.len() > 1 {
+                files.push((format!("j1_pivot_{record}_{design}{suffix}.csv"), text.into_bytes()));
+                if grid {
                     let title = format!("J1 under {record} ({design} design)");
                     let chart = Chart { title: &title, x_label: "mu2 (-)", y_label: "mu1 (-)" };
                     files.push((
-                        dir.join(format!("j1_heatmap_{record}_{design}{suffix}.svg")),
+                        format!("j1_heatmap_{record}_{design}{suffix}.svg"),
                         heat_map(&chart, &mu2, &mu1, &cells).into_bytes(),
                     ));
                 }
@@ -146,10 +174,7 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], dir: &Path) -> Result
                     let x_label = format!("{line} (-)");
                     let chart =
                         Chart { title: &title, x_label: &x_label, y_label: "J1 = max|x2| / max|x2 uncontrolled| (-)" };
-                    files.push((
-                        dir.join(format!("j1_{line}_{record}{suffix}.svg")),
-                        line_chart(&chart, &series).into_bytes(),
-                    ));
+                    files.push((format!("j1_{line}_{record}{suffix}.svg"), line_chart(&chart, &series).into_bytes()));
                 }
             }
         }
@@ -170,15 +195,15 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], dir: &Path) -> Result
             let series: Vec<Series> = curves.iter().map(|(n, x, y)| Series { name: n.clone(), x, y }).collect();
             let title = format!("J1 against record scale under {record}, point {first}");
             let chart = Chart { title: &title, x_label: "record scale (-)", y_label: "J1 (-)" };
-            files.push((dir.join(format!("j1_scale_{record}.svg")), line_chart(&chart, &series).into_bytes()));
+            files.push((format!("j1_scale_{record}.svg"), line_chart(&chart, &series).into_bytes()));
         }
     }
     let failed = rows.iter().filter(|r| !r.is_ok()).count();
-    let doc = json!({ "scenario": scenario.name, "rows": rows.len(), "failed_rows": failed, "summary": summary });
+    let doc = json!({ "scenario": scenario.name, "fingerprint": fingerprint, "rows": rows.len(), "failed_rows": failed, "summary": summary });
     let mut bytes = serde_json::to_vec_pretty(&doc)
         .map_err(|e| Error::Output { path: "sweep.json".into(), message: e.to_string() })?;
     bytes.push(b'\n');
-    files.push((dir.join("sweep.json"), bytes));
+    files.push(("sweep.json".to_string(), bytes));
     Ok(files)
 }
 

@@ -1,0 +1,88 @@
+//! Plausibility warnings: results that were computed correctly but describe something a real
+//! building or device would not do, or rest on input that looks doubtful.
+
+use crate::metrics::Peaks;
+use crate::record::GroundMotion;
+
+/// Inter-storey drift ratio beyond which elastic columns are no longer a fair model (-): 2.5 %,
+/// the order of the life-safety drift limits of steel moment frames.
+pub const MAX_ELASTIC_DRIFT_RATIO: f64 = 0.025;
+/// Energy-balance error above which the integration is doubtful (-).
+pub const MAX_ENERGY_BALANCE_ERROR: f64 = 1e-3;
+/// A record whose first or last sample exceeds this fraction of its peak does not start or end
+/// at rest (-).
+pub const MAX_END_FRACTION: f64 = 0.05;
+
+/// Warnings on a response: pendulums past 90° or over the top, drift past the elastic range
+/// (with and, where given, without the absorbers; `storey_height_m` where known).
+pub fn response_warnings(
+    controlled: &Peaks,
+    uncontrolled: Option<&Peaks>,
+    storey_height_m: Option<f64>,
+) -> Vec<String> {
+    let mut out = Vec::new();
+    for (k, (&stroke, &pendulum)) in controlled.absorber_stroke.iter().zip(&controlled.absorber_is_pendulum).enumerate()
+    {
+        let deg = stroke.to_degrees();
+        if pendulum && deg > 180.0 {
+            out.push(format!(
+                "the pendulum ([[absorbers]] #{}) went over the top (max |theta| = {deg:.0} degrees): a real device would need stops, and the response is chaotic",
+                k + 1
+            ));
+        } else if pendulum && deg > 90.0 {
+            out.push(format!(
+                "the pendulum ([[absorbers]] #{}) swung past 90 degrees (max |theta| = {deg:.0} degrees): a real device would need stops",
+                k + 1
+            ));
+        }
+    }
+    if let Some(h) = storey_height_m {
+        let peaks = std::iter::once(("with", controlled)).chain(uncontrolled.map(|u| ("without", u)));
+        for (label, p) in peaks {
+            let ratio = p.max_drift_m() / h;
+            if ratio > MAX_ELASTIC_DRIFT_RATIO {
+                out.push(format!(
+                    "the largest inter-storey drift {label} the absorbers is {:.1} % of the {h} m storey, beyond {:.1} %: the elastic-column model no longer holds",
+                    100.0 * ratio,
+                    100.0 * MAX_ELASTIC_DRIFT_RATIO
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// Warnings on a run: a record that does not start or end near rest, a step rounded to fit the
+/// record interval, a poor energy balance.
+pub fn run_warnings(
+    ground: &GroundMotion,
+    requested_step_s: Option<f64>,
+    step_s: f64,
+    energy_error: f64,
+) -> Vec<String> {
+    let mut out = Vec::new();
+    let samples = ground.samples_m_s2();
+    let pga = ground.pga_m_s2();
+    for (end, value) in [("start", samples[0]), ("end", samples[samples.len() - 1])] {
+        if value.abs() > MAX_END_FRACTION * pga {
+            out.push(format!(
+                "the record does not {end} near zero ({value:.4} m/s2, {:.0} % of its peak): is it cut from a longer record?",
+                100.0 * value.abs() / pga
+            ));
+        }
+    }
+    if let Some(h) = requested_step_s {
+        if (step_s - h).abs() > 1e-9 * h {
+            out.push(format!(
+                "step_s = {h} s was rounded to {step_s:.6e} s to fit a whole number of steps in the {} s record interval",
+                ground.dt_s()
+            ));
+        }
+    }
+    if energy_error > MAX_ENERGY_BALANCE_ERROR {
+        out.push(format!(
+            "the energy balance is off by {energy_error:.1e} of the largest energy (above {MAX_ENERGY_BALANCE_ERROR:e}): the integration is doubtful"
+        ));
+    }
+    out
+}
