@@ -26,6 +26,10 @@ use crate::solver::{dopri, exact, IntegrationStats, Newmark, Recorder};
 /// halving the step changes J1 by less than 0.1 % (checked by the test suite).
 pub const STEPS_PER_SHORTEST_PERIOD: f64 = 200.0;
 
+/// Smallest peak ground acceleration analysed, m/s²: below it the responses fall towards the
+/// floating-point underflow range, where J1 (a ratio of two of them) loses its meaning.
+pub const MIN_PGA_M_S2: f64 = 1e-9;
+
 /// Everything a `run` computed.
 #[derive(Debug, Clone)]
 pub struct RunReport {
@@ -138,6 +142,15 @@ pub fn check_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<()
             return Err(Error::Record {
                 source_name: spec.name.clone(),
                 message: "every sample is zero (after scaling): there is no motion, and J1 is undefined".into(),
+            });
+        }
+        if g.pga_m_s2() < MIN_PGA_M_S2 {
+            return Err(Error::Record {
+                source_name: spec.name.clone(),
+                message: format!(
+                    "the peak acceleration is {:e} m/s2 after scaling, below {MIN_PGA_M_S2:e} m/s2: too small to compute J1 with (check scale)",
+                    g.pga_m_s2()
+                ),
             });
         }
     }
@@ -499,7 +512,7 @@ pub fn check_work(scenario: &Scenario, records: &[GroundMotion], runs: f64) -> R
         return Ok(());
     }
     let why = match a.step_s {
-        Some(h) => format!("step_s = {h} s; give a larger step_s"),
+        Some(h) => format!("step_s = {} s; give a larger step_s", crate::numbers::show(h)),
         None => {
             let own = fastest_absorber(&structure, a.gravity_m_s2, target_s * STEPS_PER_SHORTEST_PERIOD);
             format!(

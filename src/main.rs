@@ -48,12 +48,13 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
             let mut folder = OutputDir::open(&dir, &inputs)?;
             let report = seismic::app::run_records(&scenario, &records)?;
             print!("{}", seismic::output::run_table(&report));
+            let files = seismic::output::write_run(&report, &mut folder)?;
             for r in &report.records {
                 for w in &r.warnings {
                     eprintln!("seismic: warning: {}: {w}", r.name);
                 }
             }
-            seismic::output::write_run(&report, &mut folder)?
+            files
         }
         cli::Command::Design { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
@@ -125,7 +126,8 @@ fn sweep(
     // The lock covers the whole run: the journal lives in the folder.
     let mut folder = OutputDir::open(dir, inputs)?;
     let fingerprint = seismic::sweep::fingerprint(scenario, records);
-    let (journal, done) = seismic::output::journal::Journal::open(dir, &format!("{fingerprint} shard {shard:?}"))?;
+    let (journal, done) =
+        seismic::output::journal::Journal::open(dir, &seismic::sweep::journal_key(&fingerprint, shard))?;
     if !done.is_empty() {
         eprintln!("seismic: resuming from {} rows an interrupted run finished", done.len());
     }

@@ -16,6 +16,16 @@ pub fn sci(x: f64) -> String {
     format!("{:e}", tidy(x))
 }
 
+/// `x` for a message: plain decimals in the everyday range (`0.06`, `1000`, `0`), scientific
+/// notation outside it (`1e-15`, `1e300`), always the shortest form that reads back to `x`.
+pub fn show(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
+        x.to_string()
+    } else {
+        format!("{x:e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -29,5 +39,9 @@ mod tests {
         assert_eq!(sci(-0.0368115 * 9.80665 * 0.0 - 0.361), "-3.61e-1");
         assert_eq!(tidy(f64::NAN).is_nan(), true);
         assert_eq!(tidy(0.0), 0.0);
+        assert_eq!(
+            [show(0.0), show(0.06), show(1000.0), show(1e-15), show(1e300)],
+            ["0", "0.06", "1000", "1e-15", "1e300"]
+        );
     }
 }

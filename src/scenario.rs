@@ -599,7 +599,7 @@ fn positive(key: &str, v: f64) -> std::result::Result<(), String> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(format!("{key} = {v} must be positive"))
+        Err(format!("{key} = {} must be positive", crate::numbers::show(v)))
     }
 }
 
@@ -642,7 +642,7 @@ fn absorber(
             positive("mass_ratio", mu)?;
             if mu < MIN_ABSORBER_MASS_FRACTION {
                 return Err(format!(
-                    "mass_ratio = {mu} is below {MIN_ABSORBER_MASS_FRACTION}: so light an absorber does nothing measurable and leaves the mass matrix singular"
+                    "mass_ratio = {} is below {MIN_ABSORBER_MASS_FRACTION:e}: so light an absorber does nothing measurable and leaves the mass matrix singular", crate::numbers::show(mu)
                 ));
             }
             if a.mode.is_none() {
@@ -654,7 +654,7 @@ fn absorber(
             positive("mass_kg", m)?;
             if m < MIN_ABSORBER_MASS_FRACTION * building_mass_kg {
                 return Err(format!(
-                    "mass_kg = {m} is below {MIN_ABSORBER_MASS_FRACTION} of the building's {building_mass_kg} kg: so light an absorber does nothing measurable and leaves the mass matrix singular"
+                    "mass_kg = {} is below {MIN_ABSORBER_MASS_FRACTION:e} of the building's {building_mass_kg} kg: so light an absorber does nothing measurable and leaves the mass matrix singular", crate::numbers::show(m)
                 ));
             }
             MassSpec::Kilograms(m)

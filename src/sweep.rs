@@ -224,6 +224,14 @@ pub fn fingerprint(scenario: &Scenario, records: &[GroundMotion]) -> String {
     h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
+/// The key of a sweep's resume journal: its fingerprint and the shard it runs.
+pub fn journal_key(fingerprint: &str, shard: Option<Shard>) -> String {
+    match shard {
+        Some(s) => format!("{fingerprint} shard {}/{}", s.index, s.count),
+        None => format!("{fingerprint} whole"),
+    }
+}
+
 /// Checks a sweep before any work: something to vary, the records, the work budget.
 pub fn check_sweep(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> {
     if scenario.sweep.ratios.is_empty() {

@@ -1,6 +1,7 @@
 //! Dynamic vibration absorbers: the pendulum and the spring-mass, as physical devices.
 
 use crate::error::{Error, Result};
+use crate::numbers::show;
 
 /// Longest pendulum accepted, m: beyond anything built (the largest building pendulums are a
 /// few tens of metres); a longer one is a units slip or a detuned design.
@@ -41,7 +42,7 @@ impl Absorber {
             ));
         }
         if !(self.mass_kg.is_finite() && self.mass_kg > 0.0) {
-            return bad(format!("absorber mass {} kg must be positive", self.mass_kg));
+            return bad(format!("absorber mass {} kg must be positive", show(self.mass_kg)));
         }
         let (stiff, damp, names) = match self.kind {
             AbsorberKind::Pendulum { length_m, damping_nms } => {
@@ -52,19 +53,21 @@ impl Absorber {
             }
         };
         if !(stiff.is_finite() && stiff > 0.0) {
-            return bad(format!("{} {stiff} {} must be positive", names.0, names.1));
+            return bad(format!("{} {} {} must be positive", names.0, show(stiff), names.1));
         }
         if !(damp.is_finite() && damp >= 0.0) {
-            return bad(format!("{} {damp} {} must be non-negative", names.2, names.3));
+            return bad(format!("{} {} {} must be non-negative", names.2, show(damp), names.3));
         }
         if matches!(self.kind, AbsorberKind::Pendulum { .. }) && stiff < MIN_PENDULUM_LENGTH_M {
             return bad(format!(
-                "pendulum length {stiff} m is shorter than anything physical (limit {MIN_PENDULUM_LENGTH_M} m)"
+                "pendulum length {} m is shorter than anything physical (limit {MIN_PENDULUM_LENGTH_M} m)",
+                show(stiff)
             ));
         }
         if matches!(self.kind, AbsorberKind::Pendulum { .. }) && stiff > MAX_PENDULUM_LENGTH_M {
             return bad(format!(
-                "pendulum length {stiff} m is longer than anything physical (limit {MAX_PENDULUM_LENGTH_M} m)"
+                "pendulum length {} m is longer than anything physical (limit {MAX_PENDULUM_LENGTH_M} m)",
+                show(stiff)
             ));
         }
         Ok(())

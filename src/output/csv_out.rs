@@ -4,6 +4,7 @@
 use crate::app::RunReport;
 use crate::error::{Error, Result};
 use crate::model::AbsorberKind;
+use crate::numbers::sci;
 
 /// Column names, with units, of the history CSV of `report`.
 pub fn history_columns(report: &RunReport) -> Vec<String> {
@@ -36,12 +37,12 @@ pub fn history_csv(report: &RunReport, index: usize) -> Result<Vec<u8>> {
     for i in 0..h.time_s.len() {
         row.clear();
         row.push(format!("{:.6}", h.time_s[i]));
-        row.push(format!("{:e}", h.ground_m_s2[i]));
-        row.extend((0..h.dof_count).map(|d| format!("{:e}", h.value(i, d))));
+        row.push(sci(h.ground_m_s2[i]));
+        row.extend((0..h.dof_count).map(|d| sci(h.value(i, d))));
         let unc = rec.uncontrolled_response_m.get(i).copied().unwrap_or(f64::NAN);
-        row.push(format!("{unc:e}"));
-        row.push(format!("{:e}", h.value(i, r) / peak_unc));
-        row.push(format!("{:e}", unc / peak_unc));
+        row.push(sci(unc));
+        row.push(sci(h.value(i, r) / peak_unc));
+        row.push(sci(unc / peak_unc));
         w.write_record(&row).map_err(fail)?;
     }
     w.into_inner().map_err(|e| Error::Output { path: format!("{}.csv", rec.name).into(), message: e.to_string() })

@@ -94,10 +94,7 @@ impl OutputDir {
         }
         let mut staged = Vec::with_capacity(files.len());
         for (name, bytes) in &files {
-            let mut tmp = tempfile::Builder::new()
-                .prefix(TEMP_PREFIX)
-                .tempfile_in(&self.dir)
-                .map_err(|e| out_error(&self.dir.join(name), e))?;
+            let mut tmp = temp_builder().tempfile_in(&self.dir).map_err(|e| out_error(&self.dir.join(name), e))?;
             tmp.write_all(bytes)
                 .and_then(|_| tmp.as_file().sync_all())
                 .map_err(|e| out_error(&self.dir.join(name), e))?;
@@ -186,8 +183,7 @@ impl OutputDir {
     /// Writes a small bookkeeping file atomically (exclusive temporary file, sync, rename).
     fn write_small(&self, name: &str, bytes: &[u8]) -> Result<()> {
         let path = self.dir.join(name);
-        let mut tmp =
-            tempfile::Builder::new().prefix(TEMP_PREFIX).tempfile_in(&self.dir).map_err(|e| out_error(&path, e))?;
+        let mut tmp = temp_builder().tempfile_in(&self.dir).map_err(|e| out_error(&path, e))?;
         tmp.write_all(bytes).and_then(|_| tmp.as_file().sync_all()).map_err(|e| out_error(&path, e))?;
         tmp.persist(&path).map_err(|e| out_error(&path, e.error))?;
         sync_dir(&self.dir);
@@ -261,6 +257,18 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
 #[cfg(not(unix))]
 pub fn same_file(a: &Path, b: &Path) -> bool {
     matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+}
+
+/// Exclusive temporary files, readable like any other output (0644 less the umask).
+fn temp_builder() -> tempfile::Builder<'static, 'static> {
+    let mut b = tempfile::Builder::new();
+    b.prefix(TEMP_PREFIX);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        b.permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    b
 }
 
 fn manifest_name(command: &str) -> String {

@@ -53,7 +53,7 @@ pub fn run_table(report: &RunReport) -> String {
     let _ = writeln!(s, "records ({:?} integrator, {:?} pendulum):", a.integrator, a.pendulum);
     let _ = writeln!(
         s,
-        "  {:<14} {:>6} {:>9} {:>8} {:>7} {:>13} {:>13} {:>9} {:>9} {:>9} {:>10} {:>12} {:>10}",
+        "  {:<14} {:>6} {:>9} {:>8} {:>7} {:>13} {:>13} {:>9} {:>9} {:>9} {:>10} {:>12} {:>10} {:>10}",
         "record",
         "scale",
         "pga_m_s2",
@@ -66,12 +66,13 @@ pub fn run_table(report: &RunReport) -> String {
         "drift_rat",
         "theta_deg",
         "stroke_mm",
-        "energy_err"
+        "energy_err",
+        "J1_err_est"
     );
     for rec in &report.records {
         let _ = writeln!(
             s,
-            "  {:<14} {:>6.3} {:>9.3} {:>8.4} {:>7.4} {:>13.4} {:>13.4} {:>9.4} {:>9.4} {:>9.4} {:>10} {:>12} {:>10.2e}",
+            "  {:<14} {:>6.3} {:>9.3} {:>8.4} {:>7.4} {:>13.4} {:>13.4} {:>9.4} {:>9.4} {:>9.4} {:>10} {:>12} {:>10.2e} {:>10}",
             rec.name,
             rec.scale,
             rec.pga_m_s2,
@@ -84,8 +85,12 @@ pub fn run_table(report: &RunReport) -> String {
             rec.performance.drift_ratio,
             optional(rec.controlled.max_pendulum_angle_deg(), 1.0),
             optional(rec.controlled.max_spring_mass_stroke_m(), 1e3),
-            rec.energy_balance_error
+            rec.energy_balance_error,
+            rec.j1_error_estimate.map_or_else(|| "-".to_string(), |e| format!("{e:.1e}"))
         );
+        if !rec.warnings.is_empty() {
+            let _ = writeln!(s, "    {} warning(s): see stderr and summary.json", rec.warnings.len());
+        }
     }
     s
 }
