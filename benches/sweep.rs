@@ -1,5 +1,5 @@
 //! Throughput of a sweep: the paper's full study (both lines of 31 points, fixed points + GA,
-//! El Centro + Kobe, default accuracy) and a small one.
+//! El Centro + Kobe, default step control), and the same without the step error estimate.
 
 use std::path::Path;
 
@@ -13,6 +13,12 @@ fn benches(c: &mut Criterion) {
     group.sample_size(10);
     group.throughput(Throughput::Elements(jobs as u64));
     group.bench_function("paper_study", |b| b.iter(|| seismic::sweep::sweep(&study, None, &|_, _| {}).unwrap()));
+    // The same study at the starting step alone: the cost of the step error estimate.
+    let mut single = study.clone();
+    single.analysis.error_estimate = false;
+    group.bench_function("paper_study_no_estimate", |b| {
+        b.iter(|| seismic::sweep::sweep(&single, None, &|_, _| {}).unwrap())
+    });
     group.finish();
 }
 

@@ -91,10 +91,23 @@ pub fn run(scenario: &Scenario) -> Result<RunReport> {
 
 /// [`run`] on records already read by [`load_records`].
 pub fn run_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<RunReport> {
-    run_inner(scenario, records).map_err(|e| in_scenario(scenario, e))
+    run_with_progress(scenario, records, &|_, _| {})
 }
 
-fn run_inner(scenario: &Scenario, records: &[GroundMotion]) -> Result<RunReport> {
+/// [`run_records`], calling `progress(records done, records in all)` as records finish.
+pub fn run_with_progress(
+    scenario: &Scenario,
+    records: &[GroundMotion],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<RunReport> {
+    run_inner(scenario, records, progress).map_err(|e| in_scenario(scenario, e))
+}
+
+fn run_inner(
+    scenario: &Scenario,
+    records: &[GroundMotion],
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<RunReport> {
     let a = &scenario.analysis;
     check_records(scenario, records)?;
     check_work(scenario, records, runs_of_design(scenario, &[absorber_rule(scenario)]) + 1.0)?;
@@ -106,10 +119,16 @@ fn run_inner(scenario: &Scenario, records: &[GroundMotion]) -> Result<RunReport>
     let absorbers = design.absorbers;
     let structure =
         Structure::new(&scenario.building, absorbers.iter().map(|d| d.absorber).collect(), a.pendulum, a.gravity_m_s2)?;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    progress(0, records.len());
     let results = records
         .par_iter()
         .zip(&scenario.records)
-        .map(|(ground, spec)| run_record(&structure, &bare, ground, spec, scenario))
+        .map(|(ground, spec)| {
+            let r = run_record(&structure, &bare, ground, spec, scenario);
+            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, records.len());
+            r
+        })
         .collect::<Result<Vec<_>>>()?;
     let modes = scenario.building.modes();
     let equivalent_masses_kg = (1..=scenario.building.storey_count())

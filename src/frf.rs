@@ -1,4 +1,4 @@
-//! Frequency response of the small-angle system (model.md §5): the absolute amplitude of a
+//! Frequency response of the small-angle system (docs/model.md §5): the absolute amplitude of a
 //! floor over the amplitude of a harmonic ground displacement, by a direct complex solve of
 //! `(K − ω² M + i ω C) X = ω² b X_g` (relative motion) plus 1. Valid for any damping, classical
 //! or not. Trailing DOFs that couple only to the others (the absorbers, each on its own floor)

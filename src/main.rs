@@ -46,7 +46,11 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
     let files = match command {
         cli::Command::Run { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
-            let report = seismic::app::run_records(&scenario, &records)?;
+            let bar = progress_bar("records");
+            let report = seismic::app::run_with_progress(&scenario, &records, &|done, total| show(&bar, done, total))?;
+            if let Some(b) = &bar {
+                b.finish_and_clear();
+            }
             print!("{}", seismic::output::run_table(&report));
             let files = seismic::output::write_run(&report, &mut folder)?;
             for r in &report.records {
@@ -131,13 +135,8 @@ fn sweep(
     if !done.is_empty() {
         eprintln!("seismic: resuming from {} rows an interrupted run finished", done.len());
     }
-    let bar = progress_bar();
-    let progress = |done: usize, total: usize| {
-        if let Some(b) = &bar {
-            b.set_length(total as u64);
-            b.set_position(done as u64);
-        }
-    };
+    let bar = progress_bar("point-designs");
+    let progress = |done: usize, total: usize| show(&bar, done, total);
     let journal_error = std::sync::Mutex::new(None);
     let finished = |rows: &[seismic::sweep::SweepRow]| {
         if let Err(e) = journal.append(rows) {
@@ -169,19 +168,29 @@ fn sweep(
     Ok(files)
 }
 
-/// A progress bar on stderr when it is a terminal; None otherwise (quiet in logs and pipes).
-fn progress_bar() -> Option<indicatif::ProgressBar> {
+/// A progress bar counting `what` on stderr when it is a terminal; None otherwise (quiet in
+/// logs and pipes). It ticks on its own, so a long single record shows that it is alive.
+fn progress_bar(what: &str) -> Option<indicatif::ProgressBar> {
     use std::io::IsTerminal;
     std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new(0);
         bar.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{elapsed_precise} [{bar:40}] {pos}/{len} point-designs, eta {eta}",
-            )
+            indicatif::ProgressStyle::with_template(&format!(
+                "{{spinner}} {{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} {what}, eta {{eta}}"
+            ))
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
+        bar.enable_steady_tick(std::time::Duration::from_millis(200));
         bar
     })
+}
+
+/// Moves `bar` (if any) to `done` of `total`.
+fn show(bar: &Option<indicatif::ProgressBar>, done: usize, total: usize) {
+    if let Some(b) = bar {
+        b.set_length(total as u64);
+        b.set_position(done as u64);
+    }
 }
 
 /// Prints and writes a sweep's results.

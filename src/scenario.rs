@@ -21,7 +21,7 @@ pub const PAPER_COLUMN_COUNT: u32 = 4;
 pub const PAPER_COLUMN_LENGTH_M: f64 = 0.210;
 /// Paper Table 1: column second moment of area, m⁴ (1.667 mm⁴).
 pub const PAPER_COLUMN_INERTIA_M4: f64 = 1.667e-12;
-/// Paper Table 1 (corrected units slip, model.md §1): steel, 190 GPa.
+/// Paper Table 1 (corrected units slip, docs/model.md §1): steel, 190 GPa.
 pub const PAPER_COLUMN_MODULUS_PA: f64 = 190e9;
 /// Paper §4: modal damping ratios of the bare building.
 pub const PAPER_DAMPING_RATIOS: [f64; 2] = [0.025, 0.01];

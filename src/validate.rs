@@ -72,10 +72,13 @@ fn check(section: &'static str, quantity: String, ours: f64, reference: f64, tol
 }
 
 /// Runs the scenario with `integrator` and `pendulum`.
+/// Runs the scenario with `integrator` and `pendulum`; the references (exact, Dop853) once, at
+/// the starting step, Newmark with the scenario's step control.
 fn run_with(s: &Scenario, integrator: IntegratorName, pendulum: PendulumModel) -> Result<Vec<RecordResult>> {
     let mut s = s.clone();
     s.analysis.integrator = integrator;
     s.analysis.pendulum = pendulum;
+    s.analysis.error_estimate &= integrator == IntegratorName::Newmark;
     Ok(app::run(&s)?.records)
 }
 
@@ -248,7 +251,7 @@ pub fn validate(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
     let linear = run_with(s, IntegratorName::Newmark, PendulumModel::Linear)?;
     let exact = run_with(s, IntegratorName::Exact, PendulumModel::Linear)?;
     compare_runs(
-        "Linear path: Newmark (default step) against the exact state-transition solution",
+        "Linear path: Newmark (default step control) against the exact state-transition solution",
         &linear,
         &exact,
         1e-3,
@@ -259,10 +262,14 @@ pub fn validate(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
             .map_err(|message| Error::Record { source_name: path.display().to_string(), message })?;
         let json: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| Error::Record { source_name: path.display().to_string(), message: e.to_string() })?;
-        for r in &linear {
+        // The peer steps at the starting step (1/200 of the shortest period), once: so does ours here.
+        let mut single = s.clone();
+        single.analysis.error_estimate = false;
+        let single = run_with(&single, IntegratorName::Newmark, PendulumModel::Linear)?;
+        for r in &single {
             if let Some(p) = json.get(&r.name) {
                 let get = |k: &str| p.get(k).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
-                let section = "Linear path: against OpenSees (OpenSeesPy: zero-length springs and dashpots, Newmark 0.5/0.25, same step)";
+                let section = "Linear path: against OpenSees (OpenSeesPy: zero-length springs and dashpots, Newmark 0.5/0.25, the same step: 1/200 of the shortest period, one run)";
                 checks.push(check(section, format!("{}: J1", r.name), r.performance.j1, get("J1"), 1e-5));
                 checks.push(check(
                     section,
@@ -284,7 +291,7 @@ pub fn validate(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
     let nonlinear = run_with(s, IntegratorName::Newmark, PendulumModel::Nonlinear)?;
     let dopri = run_with(s, IntegratorName::Dopri, PendulumModel::Nonlinear)?;
     compare_runs(
-        "Nonlinear path: Newmark (default step) against Dop853 (rtol 1e-10)",
+        "Nonlinear path: Newmark (default step control) against Dop853 (rtol 1e-10)",
         &nonlinear,
         &dopri,
         1e-3,
@@ -294,7 +301,7 @@ pub fn validate(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
     halved.analysis.step_s = Some(nonlinear[0].step_s / 2.0);
     for (a, b) in nonlinear.iter().zip(run_with(&halved, IntegratorName::Newmark, PendulumModel::Nonlinear)?) {
         checks.push(check(
-            "Default step: J1 against J1 at half the step (nonlinear)",
+            "Default step control: J1 against J1 at half the step it settled on (nonlinear)",
             a.name.clone(),
             a.performance.j1,
             b.performance.j1,
@@ -358,7 +365,7 @@ pub fn markdown(v: &Validation, command: &str) -> String {
         let order = if i == 0 { "-".to_string() } else { format!("{:.3}", (v.convergence_errors_m[i - 1] / e).log2()) };
         let _ = writeln!(s, "| {} | {e:.3e} | {order} |", 2usize << i);
     }
-    let _ = writeln!(s, "\n## Energy balance (nonlinear runs, default step)\n\n| record | max \\|E_in − (T + V + E_d)\\| / max energy |\n|---|---|");
+    let _ = writeln!(s, "\n## Energy balance (nonlinear runs, default step control)\n\n| record | max \\|E_in − (T + V + E_d)\\| / max energy |\n|---|---|");
     for (name, e) in &v.energy {
         let _ = writeln!(s, "| {name} | {e:.2e} |");
     }

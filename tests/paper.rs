@@ -1,5 +1,5 @@
 //! The building and the fixed-points design against the paper's printed numbers
-//! (Table 3, §4.1 equivalent masses) and model.md §1 frequencies.
+//! (Table 3, §4.1 equivalent masses) and docs/model.md §1 frequencies.
 
 use seismic::design::{fixed_points, physical_absorber, Tuning};
 use seismic::model::{column_storey_stiffness, AbsorberKind, Building};

@@ -1,7 +1,7 @@
 //! Regression on the normalised floor-2 displacement `x2(t) / max|x2_unc|` and on J1 under the
 //! real El Centro 1940 and Kobe 1995 records, against independent references: the exact
 //! state-transition solution of the linear system assembled by hand (tests/common), and
-//! Dop853 at tight tolerance on the nonlinear equations coded afresh from model.md.
+//! Dop853 at tight tolerance on the nonlinear equations coded afresh from docs/model.md.
 
 mod common;
 

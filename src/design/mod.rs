@@ -99,7 +99,7 @@ pub struct Design {
 pub type J1Fn<'a> = dyn Fn(&[Absorber]) -> f64 + Sync + 'a;
 
 /// Physical absorber of `kind` and `mass_kg` with absorber frequency `f Ω` and damping ratio ζ
-/// (model.md §4): pendulum `R = g/ω_d²`, `c_d1 = 2ζ m ω_d R²`; spring-mass `k = m ω_d²`, `c = 2ζ m ω_d`.
+/// (docs/model.md §4): pendulum `R = g/ω_d²`, `c_d1 = 2ζ m ω_d R²`; spring-mass `k = m ω_d²`, `c = 2ζ m ω_d`.
 pub fn physical_absorber(
     kind: KindName,
     floor: usize,

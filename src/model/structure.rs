@@ -1,4 +1,4 @@
-//! The assembled building-plus-absorbers model (paper Eq. 3, rebuilt in model.md §2).
+//! The assembled building-plus-absorbers model (paper Eq. 3, rebuilt in docs/model.md §2).
 
 use nalgebra::DMatrix;
 

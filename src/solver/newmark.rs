@@ -1,4 +1,4 @@
-//! Newmark-β with Newton iterations on the consistent tangent (model.md §3).
+//! Newmark-β with Newton iterations on the consistent tangent (docs/model.md §3).
 
 use nalgebra::DMatrix;
 

@@ -1,6 +1,6 @@
-//! Independent references for the tests, written from the paper and model.md alone: the
+//! Independent references for the tests, written from the paper (docs/paper.txt) and docs/model.md alone: the
 //! 2-storey building and its absorbers assembled by hand, and the nonlinear equations of
-//! model.md §2 coded afresh for ode_solvers' Dop853. Nothing here calls the model under test.
+//! docs/model.md §2 coded afresh for ode_solvers' Dop853. Nothing here calls the model under test.
 #![allow(dead_code)]
 
 use nalgebra::{DMatrix, DVector, Matrix4, SVector, Vector4};
@@ -123,7 +123,7 @@ pub fn bare_system() -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DVector<f64>)
     (ms.clone(), cs, ks, DVector::from_column_slice(&[M1, M2]))
 }
 
-/// The nonlinear equations of model.md §2, y = [x1, x2, θ, x3, ẋ1, ẋ2, θ̇, ẋ3], with a_g linear
+/// The nonlinear equations of docs/model.md §2, y = [x1, x2, θ, x3, ẋ1, ẋ2, θ̇, ẋ3], with a_g linear
 /// over the current segment.
 #[derive(Clone, Copy, Debug)]
 pub struct Nonlinear {
