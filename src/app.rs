@@ -22,8 +22,8 @@ use crate::scenario::{
 use crate::solver::exact::LinearSystem;
 use crate::solver::{dopri, exact, IntegrationStats, Newmark, Recorder};
 
-/// Default analysis steps per shortest natural period of the linearised model: chosen so that
-/// halving the step changes J1 by less than 0.1 % (checked by the test suite).
+/// Starting analysis steps per shortest natural period of the linearised model; the step
+/// control ([`crate::accuracy`]) refines from there until the estimated error meets the target.
 pub const STEPS_PER_SHORTEST_PERIOD: f64 = 200.0;
 
 /// Smallest peak ground acceleration analysed, m/s²: below it the responses fall towards the

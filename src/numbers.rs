@@ -37,7 +37,7 @@ mod tests {
         // 36811 × 980665 = 36 099 259 315 exactly.
         assert_eq!(sci(-0.036811 * 9.80665), "-3.6099259315e-1");
         assert_eq!(sci(-0.0368115 * 9.80665 * 0.0 - 0.361), "-3.61e-1");
-        assert_eq!(tidy(f64::NAN).is_nan(), true);
+        assert!(tidy(f64::NAN).is_nan());
         assert_eq!(tidy(0.0), 0.0);
         assert_eq!(
             [show(0.0), show(0.06), show(1000.0), show(1e-15), show(1e300)],

@@ -166,7 +166,8 @@ fn run_job(
             let rule = |i: usize| if specs[i].tuning == TuningName::Manual { TuningName::Manual } else { method };
             let first = &evaluators[0].1;
             d.design(&rule, Some(&|abs: &[Absorber]| first.mean_j1(abs)))
-        });
+        })
+        .map_err(|e| in_scenario(scenario, e));
     let mut rows = Vec::new();
     for (scale, evaluator) in evaluators {
         for (i, name) in names.iter().enumerate() {

@@ -237,6 +237,10 @@ fn convergence(s: &Scenario) -> Result<Vec<f64>> {
 
 /// Computes the whole report. `peer` is the JSON that `peer/opensees_linear.py --json` writes.
 pub fn validate(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
+    validate_inner(s, peer).map_err(|e| app::in_scenario(s, e))
+}
+
+fn validate_inner(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
     let mut checks = Vec::new();
     let paper = app::is_paper_case(s);
     if paper {
