@@ -292,6 +292,9 @@ enum FormatName {
     At2,
     Columns,
     TimeValue,
+    Knet,
+    Esm,
+    Cosmos,
 }
 
 fn one() -> f64 {
@@ -720,11 +723,12 @@ fn record(r: RawRecord, base: &Path) -> std::result::Result<RecordSpec, String> 
         FormatName::At2 => RecordFormat::At2,
         FormatName::Columns => RecordFormat::Columns,
         FormatName::TimeValue => RecordFormat::TimeValue,
+        FormatName::Knet => RecordFormat::Knet,
+        FormatName::Esm => RecordFormat::Esm,
+        FormatName::Cosmos => RecordFormat::Cosmos,
     };
     let column = r.column.or(builtin.map(|b| b.column)).unwrap_or(1);
-    let name = r.name.unwrap_or_else(|| {
-        Path::new(&r.file).file_stem().map_or_else(|| r.file.clone(), |s| s.to_string_lossy().into_owned())
-    });
+    let name = r.name.unwrap_or_else(|| default_record_name(&r.file));
     check_name("name", &name)?;
     if is_reserved_record_name(&name) {
         return Err(format!(
@@ -732,6 +736,19 @@ fn record(r: RawRecord, base: &Path) -> std::result::Result<RecordSpec, String> 
         ));
     }
     Ok(RecordSpec { name, source, options: ReadOptions { format, column, units, dt_s: r.dt_s }, scale: r.scale })
+}
+
+/// A record's default name: its file name less a generic extension (`.txt`, `.csv`, `.AT2`, ...);
+/// an extension that names a component (K-NET's `.NS`, `.EW2`) is kept, so that the components
+/// of one recording get distinct names.
+pub fn default_record_name(file: &str) -> String {
+    const GENERIC: [&str; 10] = ["txt", "csv", "at2", "asc", "dat", "v1", "v2", "v2c", "acc", "tsv"];
+    let path = Path::new(file);
+    let name = path.file_name().map_or_else(|| file.to_string(), |n| n.to_string_lossy().into_owned());
+    match path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()) {
+        Some(e) if GENERIC.contains(&e.as_str()) => path.file_stem().map_or(name, |s| s.to_string_lossy().into_owned()),
+        _ => name,
+    }
 }
 
 fn analysis(a: RawAnalysis, floors: usize) -> std::result::Result<AnalysisSettings, String> {

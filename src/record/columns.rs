@@ -1,0 +1,218 @@
+//! Plain column files: `%` or `#` comments, at most one header line of names (plain or as a
+//! comment), samples in whitespace-, comma- or semicolon-separated columns, with or without a
+//! time column.
+
+use super::units::{in_text, Stated};
+use super::{parse_number, AccelerationUnits, Raw, ReadOptions, RecordFormat};
+
+/// Reads a column file as `format` says (`Auto`: a time column where a header names one).
+pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> Result<Raw, String> {
+    let mut units: Option<AccelerationUnits> = None;
+    let mut dt_s = None;
+    let mut header: Option<Vec<String>> = None;
+    let mut comment_names: Option<Vec<String>> = None;
+    let mut text_lines = Vec::new();
+    // Commas and semicolons separate columns only under a header line that uses them; anywhere
+    // else they would silently split decimal-comma numbers.
+    let mut comma_separated = false;
+    let mut rows: Vec<(usize, Vec<f64>)> = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let trimmed = line.trim();
+        if trimmed.is_empty() {
+            continue;
+        }
+        if let Some(comment) = trimmed.strip_prefix('%').or_else(|| trimmed.strip_prefix('#')) {
+            units = units.or(stated_units(comment, i + 1)?);
+            dt_s = dt_s.or_else(|| dt_in_text(comment));
+            if rows.is_empty() && names_time(comment) {
+                comment_names = Some(names(comment));
+            }
+            continue;
+        }
+        let fields: Vec<&str> =
+            trimmed.split(|c: char| c == ',' || c == ';' || c.is_whitespace()).filter(|s| !s.is_empty()).collect();
+        let starts_numeric = fields.first().is_some_and(|f| f.parse::<f64>().is_ok());
+        if !starts_numeric && rows.is_empty() {
+            text_lines.push((i + 1, trimmed));
+            if header.is_none() {
+                units = units.or(stated_units(trimmed, i + 1)?);
+                comma_separated = trimmed.contains([',', ';']);
+                header = Some(trimmed.split([',', ';']).map(|s| s.trim().to_ascii_lowercase()).collect());
+            }
+            continue;
+        }
+        if text_lines.len() > 1 {
+            return Err(unsupported(&text_lines));
+        }
+        if !comma_separated && trimmed.contains([',', ';']) {
+            return Err(format!(
+                "line {}: {trimmed:?} holds a comma: decimal commas are not read (write 0.5, not 0,5), and comma-separated columns need a header line naming them",
+                i + 1
+            ));
+        }
+        let values = fields
+            .iter()
+            .map(|f| parse_number(f))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| format!("line {}: {e}", i + 1))?;
+        rows.push((i + 1, values));
+    }
+    if text_lines.len() > 1 && rows.is_empty() {
+        return Err(unsupported(&text_lines));
+    }
+    let header_names_time = header.as_ref().and_then(|h| h.first()).is_some_and(|f| is_time_name(f));
+    let has_time = match format {
+        RecordFormat::TimeValue => true,
+        RecordFormat::Columns => false,
+        _ => {
+            let named = header_names_time || comment_names.is_some();
+            if !named && header.is_none() && looks_like_time(&rows) {
+                return Err(
+                    "the first column rises evenly like a time column, but no header says so: give format = \"time-value\" (time, then acceleration) or format = \"columns\" (every column a series)"
+                        .into(),
+                );
+            }
+            named
+        }
+    };
+    let column = if has_time && options.column == 1 { 2 } else { options.column };
+    if column == 0 {
+        return Err("column 0 does not exist: columns are counted from 1".into());
+    }
+    let mut values = Vec::with_capacity(rows.len());
+    let mut times = Vec::new();
+    for (line, row) in &rows {
+        let v = row
+            .get(column - 1)
+            .ok_or_else(|| format!("line {line}: no column {column} (the line has {})", row.len()))?;
+        values.push(*v);
+        if has_time {
+            times.push(row[0]);
+        }
+    }
+    if values.is_empty() {
+        return Err("no samples in the file".into());
+    }
+    if has_time {
+        dt_s = Some(uniform_step(&times)?);
+    }
+    let format_name = if has_time { "time-value" } else { "columns" };
+    let component = header.or(comment_names).and_then(|h| h.get(column - 1).cloned());
+    Ok(Raw { units, dt_s, component, ..Raw::plain(format_name, values) })
+}
+
+/// Units stated on line `line`; units the reader does not know are an error.
+fn stated_units(text: &str, line: usize) -> Result<Option<AccelerationUnits>, String> {
+    match in_text(text) {
+        Stated::Units(u) => Ok(Some(u)),
+        Stated::Unknown(token) => {
+            Err(format!("line {line}: units {token:?} not understood (expected g, gal, cm/s2 or m/s2)"))
+        }
+        Stated::Nothing => Ok(None),
+    }
+}
+
+/// Column names of a header line.
+fn names(text: &str) -> Vec<String> {
+    let sep = if text.contains([',', ';']) { &[',', ';'][..] } else { &[' ', '\t'][..] };
+    let mut out: Vec<String> = Vec::new();
+    let mut pending = String::new();
+    for part in text.split(sep).map(str::trim).filter(|p| !p.is_empty()) {
+        // "acc (g)" split on spaces: a bracketed unit belongs to the name before it.
+        if part.starts_with('(') || part.starts_with('[') {
+            pending = format!("{pending} {part}");
+        } else {
+            if !pending.is_empty() {
+                out.push(pending.trim().to_ascii_lowercase());
+            }
+            pending = part.to_string();
+        }
+    }
+    if !pending.is_empty() {
+        out.push(pending.trim().to_ascii_lowercase());
+    }
+    out
+}
+
+/// True when a comment reads as column names starting with time: `# time (s)  acc (g)`.
+fn names_time(comment: &str) -> bool {
+    let n = names(comment);
+    n.len() >= 2 && n.first().is_some_and(|f| is_time_name(f))
+}
+
+fn is_time_name(name: &str) -> bool {
+    let n = name.trim().to_ascii_lowercase();
+    n.starts_with("time")
+        || n == "t"
+        || n.starts_with("t ")
+        || n.starts_with("t(")
+        || n.starts_with("t [")
+        || n == "t_s"
+}
+
+/// True when the rows have two or more columns and the first rises by an even step.
+fn looks_like_time(rows: &[(usize, Vec<f64>)]) -> bool {
+    if rows.len() < 3 || rows.iter().any(|(_, r)| r.len() < 2) {
+        return false;
+    }
+    let times: Vec<f64> = rows.iter().map(|(_, r)| r[0]).collect();
+    uniform_step(&times).is_ok()
+}
+
+/// The refusal of a file with a header this reader does not know, naming what it looks like.
+fn unsupported(text_lines: &[(usize, &str)]) -> String {
+    let all: String = text_lines.iter().map(|(_, l)| *l).collect::<Vec<_>>().join("\n");
+    let looks = [
+        ("Origin Time", "K-NET / KiK-net (give format = \"knet\")"),
+        ("Scale Factor", "K-NET / KiK-net with a damaged header"),
+        ("EVENT_NAME:", "ESM (give format = \"esm\")"),
+        ("Integer-header", "COSMOS (give format = \"cosmos\")"),
+        ("NPTS", "PEER AT2 (give format = \"at2\")"),
+        ("SMC", "USGS SMC, which seismic does not read"),
+        ("GeoNet", "GeoNet V1A/V2A, which seismic does not read"),
+    ]
+    .iter()
+    .find(|(sig, _)| all.contains(sig))
+    .map_or_else(String::new, |(_, what)| format!(", looks like {what}"));
+    format!(
+        "unsupported format: {} lines of text before the samples (from line {}: {:?}){looks}; seismic reads PEER AT2, K-NET, KiK-net, ESM, COSMOS V1/V2 and column files with at most one header line",
+        text_lines.len(),
+        text_lines[0].0,
+        text_lines[0].1
+    )
+}
+
+/// A sample step stated in free text: `dt=0.005 sec`, `dt = 0.01 s`.
+fn dt_in_text(line: &str) -> Option<f64> {
+    let l = line.to_ascii_lowercase();
+    l.match_indices("dt").find_map(|(at, _)| {
+        let rest = l[at + 2..].trim_start();
+        let rest = rest.strip_prefix('=').or_else(|| rest.strip_prefix(':'))?.trim_start();
+        let end = rest
+            .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-' || c == '+'))
+            .unwrap_or(rest.len());
+        rest[..end].trim_end_matches('.').parse().ok()
+    })
+}
+
+/// The constant step of a time column; an uneven column is an error.
+pub(super) fn uniform_step(times: &[f64]) -> Result<f64, String> {
+    if times.len() < 2 {
+        return Err("a time column needs at least two rows".into());
+    }
+    let first = times[1] - times[0];
+    if first.is_nan() || first <= 0.0 {
+        return Err("the time column does not increase".into());
+    }
+    for (i, w) in times.windows(2).enumerate() {
+        if ((w[1] - w[0]) - first).abs() > 1e-3 * first {
+            return Err(format!(
+                "the time column is not evenly spaced at row {} ({} s after {} s; the first step is {first} s)",
+                i + 2,
+                w[1],
+                w[0]
+            ));
+        }
+    }
+    Ok((times[times.len() - 1] - times[0]) / (times.len() - 1) as f64)
+}

@@ -1,0 +1,432 @@
+//! Ground-motion records: the readers of the agencies' formats (PEER AT2, K-NET / KiK-net,
+//! ESM, COSMOS V1/V2) and of plain column files, units, metadata, interpolation. Where a file
+//! states its own peak the samples are checked against it; a file that could be read two ways,
+//! or that is not an acceleration series, is refused.
+
+mod at2;
+mod columns;
+mod cosmos;
+mod esm;
+mod knet;
+pub mod units;
+
+use crate::error::{Error, Result};
+
+/// Most samples a record may hold (beyond any real accelerogram; the analysis would not fit in memory).
+pub const MAX_SAMPLES: usize = 50_000_000;
+
+/// Standard gravity used to convert records given in g, m/s² per g.
+pub const G_TO_M_S2: f64 = 9.80665;
+
+/// A ground acceleration record sampled at a constant step, in m/s².
+#[derive(Debug, Clone, PartialEq)]
+pub struct GroundMotion {
+    name: String,
+    dt_s: f64,
+    acc_m_s2: Vec<f64>,
+    meta: RecordMeta,
+}
+
+/// What a record file says about itself.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RecordMeta {
+    /// The format it was read as (`PEER AT2`, `K-NET`, `KiK-net`, `ESM`, `COSMOS V2`, `columns`, ...).
+    pub format: String,
+    /// Station code, where the file names one.
+    pub station: Option<String>,
+    /// Component or channel (`N-S`, `HNE`, `340 deg`), where the file names one.
+    pub component: Option<String>,
+    /// Units of the file's samples (`g`, `cm/s2`, `m/s2`; K-NET: counts converted to cm/s2).
+    pub units: String,
+    /// The peak the file states, as written with its units (checked against the samples).
+    pub stated_peak: Option<String>,
+}
+
+/// Units of acceleration a record may be written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AccelerationUnits {
+    /// Multiples of standard gravity.
+    G,
+    /// m/s².
+    MetresPerSecond2,
+    /// cm/s² (gal).
+    CentimetresPerSecond2,
+}
+
+impl AccelerationUnits {
+    /// Parses `"g"`, `"m/s2"` or `"cm/s2"` (also `m/s^2`, `cm/s^2`, `gal`).
+    pub fn parse(s: &str) -> Option<Self> {
+        units::parse_token(s)
+    }
+
+    /// Factor to m/s².
+    pub fn to_m_s2(self) -> f64 {
+        match self {
+            Self::G => G_TO_M_S2,
+            Self::MetresPerSecond2 => 1.0,
+            Self::CentimetresPerSecond2 => 0.01,
+        }
+    }
+
+    /// Short name as used in scenarios.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::G => "g",
+            Self::MetresPerSecond2 => "m/s2",
+            Self::CentimetresPerSecond2 => "cm/s2",
+        }
+    }
+}
+
+/// How a record file is laid out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RecordFormat {
+    /// Recognised from the file: an agency format by its header, else columns, with a time
+    /// column when a header (or a comment header) names one; refused when it could be read two ways.
+    Auto,
+    /// PEER NGA AT2: 4 header lines, the 4th giving NPTS and DT, then values.
+    At2,
+    /// Whitespace- or comma-separated columns of samples at a constant step.
+    Columns,
+    /// First column time (s), chosen column acceleration.
+    TimeValue,
+    /// K-NET or KiK-net ASCII (NIED): 17 header lines, counts times the scale factor.
+    Knet,
+    /// ESM / ITACA ASCII: `KEY: value` header, one sample a line.
+    Esm,
+    /// COSMOS V1 / V2: text, integer and real headers, comments, fixed-width samples.
+    Cosmos,
+}
+
+impl RecordFormat {
+    /// The name as written in scenarios.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::At2 => "at2",
+            Self::Columns => "columns",
+            Self::TimeValue => "time-value",
+            Self::Knet => "knet",
+            Self::Esm => "esm",
+            Self::Cosmos => "cosmos",
+        }
+    }
+}
+
+/// What the reader needs beyond the file itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadOptions {
+    /// Layout.
+    pub format: RecordFormat,
+    /// 1-based column of the acceleration (counting a time column, if any).
+    pub column: usize,
+    /// Units, where the file does not state them.
+    pub units: Option<AccelerationUnits>,
+    /// Sample step in s, where the file does not state it.
+    pub dt_s: Option<f64>,
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        Self { format: RecordFormat::Auto, column: 1, units: None, dt_s: None }
+    }
+}
+
+/// A record built into the binary, so scenarios work from any directory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BuiltIn {
+    /// Name used in scenarios (`file = "kobe"`).
+    pub name: &'static str,
+    /// File name in `ground_motions/`.
+    pub file: &'static str,
+    /// Column of the component used.
+    pub column: usize,
+    /// What it is.
+    pub description: &'static str,
+    /// File contents.
+    pub text: &'static str,
+}
+
+/// The built-in records.
+pub const BUILT_IN: [BuiltIn; 2] = [
+    BuiltIn {
+        name: "elcentro",
+        file: "RSN6_IMPVALL.I_I-ELC180.AT2",
+        column: 1,
+        description: "Imperial Valley 1940, El Centro Array #9, 180 (N-S), PEER NGA-West2 RSN6",
+        text: include_str!("../../ground_motions/RSN6_IMPVALL.I_I-ELC180.AT2"),
+    },
+    BuiltIn {
+        name: "kobe",
+        file: "kobe_1995_jma_ns_ew.txt",
+        column: 1,
+        description: "Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe, N-S",
+        text: include_str!("../../ground_motions/kobe_1995_jma_ns_ew.txt"),
+    },
+];
+
+/// Looks up a built-in record by name.
+pub fn built_in(name: &str) -> Option<&'static BuiltIn> {
+    BUILT_IN.iter().find(|b| b.name == name)
+}
+
+impl GroundMotion {
+    /// A record from samples in m/s² at step `dt_s`; needs at least two finite samples and dt > 0.
+    pub fn new(name: impl Into<String>, dt_s: f64, acc_m_s2: Vec<f64>) -> Result<Self> {
+        let name = name.into();
+        let fail = |message: String| Err(Error::Record { source_name: name.clone(), message });
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return fail(format!("dt = {dt_s} s must be positive"));
+        }
+        if acc_m_s2.len() < 2 {
+            return fail(format!("{} samples: a record needs at least 2", acc_m_s2.len()));
+        }
+        if let Some(i) = acc_m_s2.iter().position(|a| !a.is_finite()) {
+            return fail(format!("sample {} is not finite", i + 1));
+        }
+        Ok(Self { name, dt_s, acc_m_s2, meta: RecordMeta { format: "samples".into(), ..RecordMeta::default() } })
+    }
+
+    /// The record with `meta` as what its file says about it.
+    pub fn with_meta(mut self, meta: RecordMeta) -> Self {
+        self.meta = meta;
+        self
+    }
+
+    /// What its file says about it.
+    pub fn meta(&self) -> &RecordMeta {
+        &self.meta
+    }
+
+    /// Name (file or built-in name).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Sample step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// Samples, m/s².
+    pub fn samples_m_s2(&self) -> &[f64] {
+        &self.acc_m_s2
+    }
+
+    /// Duration from the first to the last sample, s.
+    pub fn duration_s(&self) -> f64 {
+        (self.acc_m_s2.len() - 1) as f64 * self.dt_s
+    }
+
+    /// Peak ground acceleration, m/s².
+    pub fn pga_m_s2(&self) -> f64 {
+        self.acc_m_s2.iter().fold(0.0, |m, a| m.max(a.abs()))
+    }
+
+    /// The record multiplied by `factor`.
+    pub fn scaled(&self, factor: f64) -> Self {
+        Self {
+            name: self.name.clone(),
+            dt_s: self.dt_s,
+            acc_m_s2: self.acc_m_s2.iter().map(|a| a * factor).collect(),
+            meta: self.meta.clone(),
+        }
+    }
+
+    /// Number of analysis steps with `substeps` steps per sample interval.
+    pub fn step_count(&self, substeps: usize) -> usize {
+        (self.acc_m_s2.len() - 1) * substeps
+    }
+
+    /// Accelerations (m/s²) at every analysis step, `substeps` per interval, from t = 0 to the
+    /// end (`step_count(substeps) + 1` values), linearly interpolated.
+    pub fn steps(&self, substeps: usize) -> impl Iterator<Item = f64> + '_ {
+        let inv = 1.0 / substeps as f64;
+        let first = self.acc_m_s2[0];
+        std::iter::once(first).chain(self.acc_m_s2.windows(2).flat_map(move |w| {
+            (1..=substeps).map(move |j| if j == substeps { w[1] } else { w[0] + (j as f64 * inv) * (w[1] - w[0]) })
+        }))
+    }
+
+    /// Acceleration (m/s²) at time `t_s`, linearly interpolated, held at the ends.
+    pub fn at(&self, t_s: f64) -> f64 {
+        let x = (t_s / self.dt_s).max(0.0);
+        let i = x.floor() as usize;
+        if i + 1 >= self.acc_m_s2.len() {
+            return *self.acc_m_s2.last().unwrap_or(&0.0);
+        }
+        let frac = x - i as f64;
+        self.acc_m_s2[i] + frac * (self.acc_m_s2[i + 1] - self.acc_m_s2[i])
+    }
+}
+
+/// Reads a record from the text of a file; `source` names it in errors.
+pub fn parse_record(text: &str, source: &str, options: &ReadOptions) -> Result<GroundMotion> {
+    let fail = |message: String| Error::Record { source_name: source.to_string(), message };
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    refuse_other_series(source, text).map_err(fail)?;
+    let format = match options.format {
+        RecordFormat::Auto => detect(text),
+        other => other,
+    };
+    let raw = match format {
+        RecordFormat::At2 => at2::parse(text),
+        RecordFormat::Knet => knet::parse(text),
+        RecordFormat::Esm => esm::parse(text),
+        RecordFormat::Cosmos => cosmos::parse(text),
+        _ => columns::parse(text, options, format),
+    }
+    .map_err(fail)?;
+    let names = reconcile(
+        "units",
+        raw.units.map(AccelerationUnits::name),
+        options.units.map(AccelerationUnits::name),
+        |a, b| a == b,
+    )
+    .map_err(fail)?;
+    let units = names
+        .and_then(AccelerationUnits::parse)
+        .ok_or_else(|| fail("the file does not state its units: give units = \"g\" | \"m/s2\" | \"cm/s2\"".into()))?;
+    let dt = reconcile("dt", raw.dt_s, options.dt_s, |a, b| (a - b).abs() <= 1e-6 * a.abs()).map_err(fail)?;
+    let dt = dt.ok_or_else(|| fail("the file does not state its sample step: give dt_s".into()))?;
+    if let Some(stated) = &raw.stated_peak {
+        stated.check(&raw.values).map_err(fail)?;
+    }
+    let factor = units.to_m_s2();
+    let meta = RecordMeta {
+        format: raw.format.to_string(),
+        station: raw.station,
+        component: raw.component,
+        units: units.name().to_string(),
+        stated_peak: raw.stated_peak.map(|p| format!("{} {}", p.text, p.units)),
+    };
+    Ok(GroundMotion::new(source, dt, raw.values.into_iter().map(|v| v * factor).collect())?.with_meta(meta))
+}
+
+/// The format of a file, recognised from its header.
+fn detect(text: &str) -> RecordFormat {
+    let head: Vec<&str> = text.lines().take(80).collect();
+    let first = head.first().copied().unwrap_or("");
+    if first.starts_with("Origin Time") && head.iter().any(|l| l.starts_with("Scale Factor")) {
+        RecordFormat::Knet
+    } else if head.iter().any(|l| l.starts_with("SAMPLING_INTERVAL_S:")) && head.iter().any(|l| l.starts_with("NDATA:"))
+    {
+        RecordFormat::Esm
+    } else if first.contains("(Format v") || head.iter().any(|l| l.contains("Integer-header values follow")) {
+        RecordFormat::Cosmos
+    } else if head.iter().take(4).any(|l| l.to_ascii_uppercase().contains("NPTS")) {
+        RecordFormat::At2
+    } else {
+        RecordFormat::Auto
+    }
+}
+
+/// Refuses velocity and displacement series (PEER `.VT2` / `.DT2`, headers that say so): the
+/// analysis needs accelerations, and reading one as such is a silent 1000x error.
+fn refuse_other_series(source: &str, text: &str) -> std::result::Result<(), String> {
+    let lower = source.to_ascii_lowercase();
+    for (ext, what) in [(".vt2", "velocity"), (".dt2", "displacement")] {
+        if lower.ends_with(ext) {
+            return Err(format!(
+                "a PEER {what} series ({}): seismic reads accelerations only",
+                &ext[1..].to_uppercase()
+            ));
+        }
+    }
+    for (i, line) in text.lines().take(4).enumerate() {
+        let upper = line.to_ascii_uppercase();
+        for what in ["VELOCITY", "DISPLACEMENT"] {
+            if upper.contains(&format!("{what} TIME SERIES")) || upper.contains(&format!("{what} TIME HISTORY")) {
+                return Err(format!(
+                    "line {}: {:?}: a {} series; seismic reads accelerations only",
+                    i + 1,
+                    line.trim(),
+                    what.to_ascii_lowercase()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Values and what the file itself said about them.
+struct Raw {
+    values: Vec<f64>,
+    units: Option<AccelerationUnits>,
+    dt_s: Option<f64>,
+    format: &'static str,
+    station: Option<String>,
+    component: Option<String>,
+    stated_peak: Option<StatedPeak>,
+}
+
+impl Raw {
+    /// Samples with nothing else known.
+    fn plain(format: &'static str, values: Vec<f64>) -> Self {
+        Self { values, units: None, dt_s: None, format, station: None, component: None, stated_peak: None }
+    }
+}
+
+/// A peak the file states: its text (whose decimals set the tolerance), its value in the
+/// file's units, and where it was found.
+struct StatedPeak {
+    text: String,
+    units: &'static str,
+    line: usize,
+}
+
+impl StatedPeak {
+    /// Refuses samples whose peak |value| differs from the stated one by more than half a unit
+    /// of its last printed digit (and 1e-6 of it).
+    fn check(&self, values: &[f64]) -> std::result::Result<(), String> {
+        let stated: f64 = self
+            .text
+            .parse()
+            .map_err(|_| format!("line {}: stated peak {:?} is not a number", self.line, self.text))?;
+        let decimals = self.text.split_once('.').map_or(0, |(_, d)| d.chars().take_while(char::is_ascii_digit).count());
+        let tolerance = 0.5 * 10f64.powi(-(decimals as i32)) + 1e-6 * stated.abs();
+        let peak = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if (peak - stated.abs()).abs() > tolerance {
+            return Err(format!(
+                "line {}: the file states a peak of {} {} but its samples peak at {} {}: the file is damaged or misread",
+                self.line,
+                self.text,
+                self.units,
+                crate::numbers::show(crate::numbers::tidy(peak)),
+                self.units
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Combines what the file says with what the scenario says; they must agree where both speak.
+fn reconcile<T: Copy + std::fmt::Debug>(
+    what: &str,
+    file: Option<T>,
+    given: Option<T>,
+    agree: impl Fn(T, T) -> bool,
+) -> std::result::Result<Option<T>, String> {
+    match (file, given) {
+        (Some(f), Some(g)) if !agree(f, g) => Err(format!("the scenario gives {what} = {g:?} but the file says {f:?}")),
+        (f, g) => Ok(f.or(g)),
+    }
+}
+
+/// A finite number, or a message naming the token.
+fn parse_number(token: &str) -> std::result::Result<f64, String> {
+    let v: f64 = token.parse().map_err(|_| format!("{token:?} is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{token:?} is not a finite number"))
+    }
+}
+
+/// Refuses a sample count beyond [`MAX_SAMPLES`] before the samples are read.
+fn check_count(line: usize, what: &str, n: usize) -> std::result::Result<(), String> {
+    if n > MAX_SAMPLES {
+        return Err(format!("line {line}: {what} = {n} is beyond the {MAX_SAMPLES}-sample limit of a record"));
+    }
+    Ok(())
+}

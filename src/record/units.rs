@@ -1,0 +1,99 @@
+//! Acceleration units as the agencies write them: `g`, `UNITS OF G`, `gal`, `cm/sec/sec`,
+//! `CM/S**2`, `cm/s^2`, `m/s/s`, `M/SEC**2`, ...
+
+use super::AccelerationUnits;
+
+/// What a piece of text says about units.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Stated {
+    /// Nothing about units.
+    Nothing,
+    /// These units.
+    Units(AccelerationUnits),
+    /// Units the reader does not know, as written.
+    Unknown(String),
+}
+
+/// Reads one units token (`g`, `gal`, `cm/s2`, `cm/sec/sec`, `CM/S**2`, `m/s^2`, ...).
+pub fn parse_token(token: &str) -> Option<AccelerationUnits> {
+    let t = token
+        .trim()
+        .trim_matches(|c: char| matches!(c, '(' | ')' | '[' | ']' | ',' | '.' | ';' | ':'))
+        .to_ascii_lowercase()
+        .replace("**", "")
+        .replace('^', "")
+        .replace("sec", "s")
+        .replace('²', "2");
+    match t.as_str() {
+        "g" | "gs" => Some(AccelerationUnits::G),
+        "gal" | "gals" | "cm/s2" | "cm/s/s" | "cms2" | "cm/s*s" | "cm*s-2" | "cms-2" | "cm/ss" => {
+            Some(AccelerationUnits::CentimetresPerSecond2)
+        }
+        "m/s2" | "m/s/s" | "ms2" | "m/s*s" | "m*s-2" | "ms-2" | "m/ss" => Some(AccelerationUnits::MetresPerSecond2),
+        _ => None,
+    }
+}
+
+/// Units stated in free text: after `UNITS OF` / `UNITS:` / `units=`, inside brackets
+/// (`acc (g)`, `[cm/s2]`), or as a units-like word (`cm/sec^2`, `gal`) anywhere.
+pub fn in_text(line: &str) -> Stated {
+    let lower = line.to_ascii_lowercase();
+    for key in ["units of", "units:", "units=", "unit:", "units "] {
+        if let Some(at) = lower.find(key) {
+            let rest = line[at + key.len()..].trim_start_matches([' ', '=', ':']);
+            let token: String =
+                rest.chars().take_while(|c| !c.is_whitespace() && *c != ',' && *c != '(' && *c != ';').collect();
+            if token.is_empty() {
+                continue;
+            }
+            return match parse_token(&token) {
+                Some(u) => Stated::Units(u),
+                None => Stated::Unknown(token),
+            };
+        }
+    }
+    let bracketed = lower.split(['(', '[']).skip(1).filter_map(|s| s.split([')', ']']).next());
+    for inner in bracketed {
+        if let Some(u) = parse_token(inner) {
+            return Stated::Units(u);
+        }
+    }
+    let words = lower.split(|c: char| c.is_whitespace() || c == ',' || c == ';');
+    for w in words.filter(|w| w.contains('/') || *w == "gal" || *w == "gals") {
+        if let Some(u) = parse_token(w) {
+            return Stated::Units(u);
+        }
+    }
+    Stated::Nothing
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use AccelerationUnits::*;
+
+    #[test]
+    fn every_spelling_the_agencies_write_is_read() {
+        let cases = [
+            ("ACCELERATION TIME SERIES IN UNITS OF G", G),
+            ("ACCELERATION TIME SERIES IN UNITS OF GAL", CentimetresPerSecond2),
+            ("UNITS OF CM/SEC/SEC", CentimetresPerSecond2),
+            ("UNITS OF CM/S**2", CentimetresPerSecond2),
+            ("UNITS OF CM/S/S", CentimetresPerSecond2),
+            ("UNITS OF CM/SEC2", CentimetresPerSecond2),
+            ("UNITS OF M/S/S", MetresPerSecond2),
+            ("UNITS OF M/SEC**2", MetresPerSecond2),
+            ("UNITS: cm/s^2", CentimetresPerSecond2),
+            ("units=cm/sec2(04)", CentimetresPerSecond2),
+            ("% Acc. in cm/sec^2 and dt=0.005 sec.", CentimetresPerSecond2),
+            ("time (s), acc (g)", G),
+            ("Max. Acc. (gal)", CentimetresPerSecond2),
+        ];
+        for (text, units) in cases {
+            assert_eq!(in_text(text), Stated::Units(units), "{text}");
+        }
+        assert_eq!(in_text("unitsofgal"), Stated::Nothing);
+        assert_eq!(in_text("IN UNITS OF FURLONGS"), Stated::Unknown("FURLONGS".into()));
+        assert_eq!(in_text("ACCELERATION TIME SERIES"), Stated::Nothing);
+    }
+}
