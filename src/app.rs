@@ -17,7 +17,8 @@ use crate::metrics::{performance, EnergyRecorder, History, Layout, Peaks, Perfor
 use crate::model::{Absorber, Model, PendulumModel, Structure};
 use crate::record::{parse_record, GroundMotion};
 use crate::scenario::{
-    AnalysisSettings, IntegratorName, KindName, MassSpec, RecordSource, RecordSpec, Scenario, TuningName,
+    AnalysisSettings, IntegratorName, KindName, MassSpec, RecordSource, RecordSpec, Scenario, SpectralPeriod,
+    TuningName,
 };
 use crate::solver::exact::LinearSystem;
 use crate::solver::{dopri, exact, IntegrationStats, Newmark, Recorder};
@@ -45,6 +46,36 @@ pub struct RunReport {
     pub analysis: AnalysisSettings,
     /// One result per record, in scenario order.
     pub records: Vec<RecordResult>,
+    /// Recordings given as components (`components = [...]`): J1 per component and the worse.
+    pub recordings: Vec<Recording>,
+}
+
+/// A recording of several components, each run as its own record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recording {
+    /// Its name.
+    pub name: String,
+    /// (component, index into [`RunReport::records`]), in scenario order.
+    pub components: Vec<(String, usize)>,
+    /// Index into [`RunReport::records`] of the component with the largest J1.
+    pub worse: usize,
+}
+
+/// The recordings among `specs`, with the component of largest J1 in `results`.
+fn recordings(specs: &[RecordSpec], results: &[RecordResult]) -> Vec<Recording> {
+    let mut out: Vec<Recording> = Vec::new();
+    for (i, spec) in specs.iter().enumerate() {
+        let Some((name, component)) = &spec.component_of else { continue };
+        match out.iter_mut().find(|r| &r.name == name) {
+            Some(r) => r.components.push((component.clone(), i)),
+            None => out.push(Recording { name: name.clone(), components: vec![(component.clone(), i)], worse: i }),
+        }
+    }
+    for r in &mut out {
+        let j1 = |i: usize| results[i].performance.j1;
+        r.worse = r.components.iter().map(|c| c.1).fold(r.components[0].1, |w, i| if j1(i) > j1(w) { i } else { w });
+    }
+    out
 }
 
 /// Results under one record.
@@ -54,7 +85,11 @@ pub struct RecordResult {
     pub name: String,
     /// Where it came from.
     pub source: String,
-    /// Scale factor applied (-).
+    /// What its file says about it (format, station, component, units, stated peak).
+    pub meta: crate::record::RecordMeta,
+    /// Samples in the record.
+    pub samples: usize,
+    /// Scale factor applied (-): `scale`, times the `scale_to` or `[scaling]` factor.
     pub scale: f64,
     /// Peak ground acceleration after scaling, m/s².
     pub pga_m_s2: f64,
@@ -140,6 +175,7 @@ fn run_inner(
         equivalent_masses_kg,
         absorbers,
         analysis: a.clone(),
+        recordings: recordings(&scenario.records, &results),
         records: results,
     })
 }
@@ -321,9 +357,42 @@ pub fn step_control(structure: &Structure, dt_s: f64, a: &AnalysisSettings) -> S
     }
 }
 
-/// Reads every record of the scenario (scaled), before any analysis starts.
+/// Reads every record of the scenario, before any analysis starts, scaled by its `scale`, then
+/// by its `scale_to` target or the suite's `[scaling]` (the factor used is the record's
+/// [`GroundMotion::scale`]).
 pub fn load_records(scenario: &Scenario) -> Result<Vec<GroundMotion>> {
-    scenario.records.iter().map(load_record).collect()
+    let mut records: Vec<GroundMotion> = scenario.records.iter().map(load_record).collect::<Result<_>>()?;
+    let periods_s: Vec<f64> = scenario.building.modes().omega_rad_s.iter().map(|w| std::f64::consts::TAU / w).collect();
+    let damping = scenario.spectrum.damping;
+    for (g, spec) in records.iter_mut().zip(&scenario.records) {
+        if let Some(t) = spec.scale_to {
+            let period = match t.period {
+                SpectralPeriod::Seconds(p) => p,
+                SpectralPeriod::Mode(m) => periods_s[m - 1],
+            };
+            let factor = crate::spectrum::factor_to(g, period, damping, t.sa_g);
+            if !(factor.is_finite() && factor > 0.0) {
+                return Err(Error::Record {
+                    source_name: spec.name.clone(),
+                    message: format!("scale_to: the record has no response at {period} s to scale"),
+                });
+            }
+            *g = g.scaled(factor);
+        }
+    }
+    if let Some(suite) = &scenario.suite_scaling {
+        let (lo, hi) = suite.period_range_s.unwrap_or((0.2 * periods_s[0], 1.5 * periods_s[0]));
+        let grid = crate::spectrum::log_periods(lo, hi, 50);
+        let factor = crate::spectrum::suite_factor(&records, &suite.target, &grid, damping);
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(Error::Scenario {
+                path: scenario.path.clone(),
+                message: "[scaling] the records have no response over the period range to scale".into(),
+            });
+        }
+        records = records.iter().map(|g| g.scaled(factor)).collect();
+    }
+    Ok(records)
 }
 
 fn load_record(spec: &RecordSpec) -> Result<GroundMotion> {
@@ -339,7 +408,8 @@ fn load_record(spec: &RecordSpec) -> Result<GroundMotion> {
     Ok(ground.scaled(spec.scale))
 }
 
-fn source_label(spec: &RecordSpec) -> String {
+/// Where a record comes from, for outputs: its file, or the built-in record it is.
+pub fn source_label(spec: &RecordSpec) -> String {
     match &spec.source {
         RecordSource::BuiltIn(b) => format!("built-in {} ({})", b.name, b.description),
         RecordSource::File(p) => p.display().to_string(),
@@ -464,7 +534,9 @@ fn run_record(
     Ok(RecordResult {
         name: spec.name.clone(),
         source: source_label(spec),
-        scale: spec.scale,
+        meta: ground.meta().clone(),
+        samples: ground.samples_m_s2().len(),
+        scale: ground.scale(),
         pga_m_s2: ground.pga_m_s2(),
         dt_s: ground.dt_s(),
         step_s,
@@ -728,4 +800,53 @@ fn frf_inner(scenario: &Scenario, records: &[GroundMotion]) -> Result<FrfReport>
         designs,
         families,
     })
+}
+
+/// Everything `seismic spectrum` computed.
+#[derive(Debug, Clone)]
+pub struct SpectrumReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// Natural periods of the bare building, s.
+    pub building_periods_s: Vec<f64>,
+    /// One spectrum per record, in scenario order.
+    pub records: Vec<RecordSpectrum>,
+}
+
+/// One record's response spectrum.
+#[derive(Debug, Clone)]
+pub struct RecordSpectrum {
+    /// Record name.
+    pub name: String,
+    /// Scale factor applied to the file's accelerations (-).
+    pub scale: f64,
+    /// Peak ground acceleration after scaling, m/s².
+    pub pga_m_s2: f64,
+    /// The spectrum on the `[spectrum]` grid.
+    pub spectrum: crate::spectrum::Spectrum,
+    /// PSA at each natural period of the bare building, g.
+    pub psa_at_building_periods_g: Vec<f64>,
+}
+
+/// The response spectra of every record (as scaled) at the scenario's `[spectrum]` periods and
+/// damping, in parallel.
+pub fn spectra(scenario: &Scenario, records: &[GroundMotion]) -> SpectrumReport {
+    let s = &scenario.spectrum;
+    let building_periods_s: Vec<f64> =
+        scenario.building.modes().omega_rad_s.iter().map(|w| std::f64::consts::TAU / w).collect();
+    let records = records
+        .par_iter()
+        .zip(&scenario.records)
+        .map(|(g, spec)| RecordSpectrum {
+            name: spec.name.clone(),
+            scale: g.scale(),
+            pga_m_s2: g.pga_m_s2(),
+            spectrum: crate::spectrum::spectrum(g, &s.periods_s, s.damping),
+            psa_at_building_periods_g: building_periods_s
+                .iter()
+                .map(|t| crate::spectrum::psa_at_g(g, *t, s.damping))
+                .collect(),
+        })
+        .collect();
+    SpectrumReport { scenario: scenario.name.clone(), building_periods_s, records }
 }

@@ -23,6 +23,10 @@ pub enum Command {
         /// Output folder (default: output/<scenario name>/).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// A record file to run as well (repeatable): replaces the scenario's record of the same
+        /// name (the file name less a generic extension), or is added.
+        #[arg(long = "record", value_name = "FILE")]
+        records: Vec<PathBuf>,
     },
     /// Designs the absorbers by every method of [design] methods: Table 3 layout and costs.
     Design {
@@ -31,6 +35,10 @@ pub enum Command {
         /// Output folder (default: output/<scenario name>/).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// A record file to run as well (repeatable): replaces the scenario's record of the same
+        /// name (the file name less a generic extension), or is added.
+        #[arg(long = "record", value_name = "FILE")]
+        records: Vec<PathBuf>,
     },
     /// Sweeps the absorbers' mass ratios ([sweep]), redesigning at every point: J1 tables and plots.
     Sweep {
@@ -39,6 +47,10 @@ pub enum Command {
         /// Output folder (default: output/<scenario name>/).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// A record file to run as well (repeatable): replaces the scenario's record of the same
+        /// name (the file name less a generic extension), or is added.
+        #[arg(long = "record", value_name = "FILE")]
+        records: Vec<PathBuf>,
         /// Run only the K-th of N disjoint slices of the points (for batch job arrays), e.g. 2/8.
         #[arg(long, value_name = "K/N")]
         shard: Option<seismic::sweep::Shard>,
@@ -65,6 +77,18 @@ pub enum Command {
         #[arg(long)]
         peer: Option<PathBuf>,
     },
+    /// Elastic response spectra (PSA, PSV, SD) of every record, with the building's periods.
+    Spectrum {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// Output folder (default: output/<scenario name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// A record file to run as well (repeatable): replaces the scenario's record of the same
+        /// name (the file name less a generic extension), or is added.
+        #[arg(long = "record", value_name = "FILE")]
+        records: Vec<PathBuf>,
+    },
     /// Frequency responses of the bare building and every design, and the mass-ratio families.
     Frf {
         /// Scenario file (TOML).
@@ -72,5 +96,9 @@ pub enum Command {
         /// Output folder (default: output/<scenario name>/).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// A record file to run as well (repeatable): replaces the scenario's record of the same
+        /// name (the file name less a generic extension), or is added.
+        #[arg(long = "record", value_name = "FILE")]
+        records: Vec<PathBuf>,
     },
 }

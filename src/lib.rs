@@ -41,6 +41,7 @@ pub mod plausibility;
 pub mod record;
 pub mod scenario;
 pub mod solver;
+pub mod spectrum;
 pub mod sweep;
 pub mod validate;
 

@@ -21,16 +21,19 @@ fn main() -> ExitCode {
 }
 
 fn execute(command: cli::Command) -> anyhow::Result<()> {
-    let (path, out) = match &command {
-        cli::Command::Run { scenario, out }
-        | cli::Command::Design { scenario, out }
-        | cli::Command::Frf { scenario, out }
-        | cli::Command::Sweep { scenario, out, .. }
-        | cli::Command::Merge { scenario, out, .. }
-        | cli::Command::Validate { scenario, out, .. } => (scenario, out),
+    let none = Vec::new();
+    let (path, out, extra) = match &command {
+        cli::Command::Run { scenario, out, records }
+        | cli::Command::Design { scenario, out, records }
+        | cli::Command::Frf { scenario, out, records }
+        | cli::Command::Spectrum { scenario, out, records }
+        | cli::Command::Sweep { scenario, out, records, .. } => (scenario, out, records),
+        cli::Command::Merge { scenario, out, .. } | cli::Command::Validate { scenario, out, .. } => {
+            (scenario, out, &none)
+        }
     };
     let (path, out) = (path.clone(), out.clone());
-    let scenario = Scenario::load(&path)?;
+    let scenario = Scenario::load(&path)?.with_record_files(extra)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("output").join(&scenario.name));
     // Every input is read and checked before the folder is locked and any work starts.
     let records = seismic::app::load_records(&scenario)?;
@@ -96,6 +99,12 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
                 );
             }
             files
+        }
+        cli::Command::Spectrum { .. } => {
+            let mut folder = OutputDir::open(&dir, &inputs)?;
+            let report = seismic::app::spectra(&scenario, &records);
+            print!("{}", seismic::output::spectrum_table(&report));
+            seismic::output::write_spectrum(&report, &mut folder)?
         }
         cli::Command::Frf { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;

@@ -59,8 +59,9 @@ pub const MIN_ABSORBER_MASS_FRACTION: f64 = 1e-6;
 /// `summary.json`, `frf.csv`, `j1_table.csv`, ...): the stems of every fixed output name and
 /// the prefixes of the generated ones.
 pub fn is_reserved_record_name(stem: &str) -> bool {
-    const NAMES: [&str; 8] = ["summary", "design", "ga_history", "frf", "j1_table", "sweep", "validation", "report"];
-    const PREFIXES: [&str; 3] = ["frf_", "ga_history_", "j1_"];
+    const NAMES: [&str; 9] =
+        ["summary", "design", "ga_history", "frf", "j1_table", "sweep", "validation", "report", "spectrum"];
+    const PREFIXES: [&str; 4] = ["frf_", "ga_history_", "j1_", "spectrum_"];
     let lower = stem.to_ascii_lowercase();
     NAMES.contains(&lower.as_str()) || PREFIXES.iter().any(|p| lower.starts_with(p)) || stem.starts_with('.')
 }
@@ -102,6 +103,84 @@ struct RawScenario {
     #[serde(default)]
     design: RawDesign,
     sweep: Option<RawSweep>,
+    spectrum: Option<RawSpectrum>,
+    scaling: Option<RawScaling>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpectrum {
+    damping: Option<f64>,
+    period_range_s: Option<[f64; 2]>,
+    points: Option<usize>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScaling {
+    target_spectrum: Vec<[f64; 2]>,
+    period_range_s: Option<[f64; 2]>,
+}
+
+/// `[spectrum]`: the response spectra of `seismic spectrum` and of `scale_to`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpectrumSettings {
+    /// Damping ratio of the oscillators (-).
+    pub damping: f64,
+    /// Periods of `seismic spectrum`, s (log grid).
+    pub periods_s: Vec<f64>,
+}
+
+/// `[scaling]`: one factor for all records, so that their mean spectrum is nowhere below a
+/// target spectrum over a period range (ASCE 7-16 §16.2.3 style).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuiteScaling {
+    /// Target spectrum: (period s, PSA g), periods ascending.
+    pub target: Vec<(f64, f64)>,
+    /// Period range, s (None: 0.2 T1 to 1.5 T1 of the bare building).
+    pub period_range_s: Option<(f64, f64)>,
+}
+
+/// Most points of a spectrum.
+pub const MAX_SPECTRUM_POINTS: usize = 10_000;
+
+fn spectrum_settings(raw: Option<RawSpectrum>) -> std::result::Result<SpectrumSettings, String> {
+    let raw = raw.unwrap_or_default();
+    let damping = raw.damping.unwrap_or(0.05);
+    if !(damping.is_finite() && (0.0..1.0).contains(&damping)) {
+        return Err(format!("damping = {damping} must lie in [0, 1)"));
+    }
+    let (lo, hi) = ordered_pair("period_range_s", raw.period_range_s.unwrap_or([0.02, 5.0]))?;
+    if lo <= 0.0 {
+        return Err(format!("period_range_s = [{lo}, {hi}]: periods must be positive"));
+    }
+    let points = raw.points.unwrap_or(100);
+    if points < 2 {
+        return Err(format!("points = {points}: give at least 2"));
+    }
+    at_most("points", points, MAX_SPECTRUM_POINTS)?;
+    Ok(SpectrumSettings { damping, periods_s: crate::spectrum::log_periods(lo, hi, points) })
+}
+
+fn suite_scaling(raw: Option<RawScaling>) -> std::result::Result<Option<SuiteScaling>, String> {
+    let Some(raw) = raw else { return Ok(None) };
+    if raw.target_spectrum.is_empty() {
+        return Err("target_spectrum is empty: give [[period_s, sa_g], ...]".into());
+    }
+    at_most("target_spectrum's length", raw.target_spectrum.len(), MAX_SPECTRUM_POINTS)?;
+    for (i, p) in raw.target_spectrum.iter().enumerate() {
+        if !(p[0].is_finite() && p[0] > 0.0 && p[1].is_finite() && p[1] > 0.0) {
+            return Err(format!("target_spectrum[{i}] = [{}, {}]: period and PSA must be positive", p[0], p[1]));
+        }
+        if i > 0 && p[0] <= raw.target_spectrum[i - 1][0] {
+            return Err(format!("target_spectrum[{i}]: periods must increase"));
+        }
+    }
+    let period_range_s = raw.period_range_s.map(|p| ordered_pair("period_range_s", p)).transpose()?;
+    if let Some((lo, _)) = period_range_s {
+        positive("period_range_s", lo)?;
+    }
+    Ok(Some(SuiteScaling { target: raw.target_spectrum.iter().map(|p| (p[0], p[1])).collect(), period_range_s }))
 }
 
 #[derive(Debug, Deserialize)]
@@ -272,17 +351,48 @@ fn default_tuning() -> TuningName {
     TuningName::FixedPoints
 }
 
-#[derive(Debug, Deserialize)]
+#[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawRecord {
     name: Option<String>,
-    file: String,
+    file: Option<String>,
+    files: Option<String>,
+    components: Option<Vec<String>>,
+    columns: Option<Vec<usize>>,
     format: Option<FormatName>,
     column: Option<usize>,
     units: Option<String>,
     dt_s: Option<f64>,
     #[serde(default = "one")]
     scale: f64,
+    scale_to: Option<RawScaleTo>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScaleTo {
+    sa_g: f64,
+    period_s: Option<f64>,
+    period: Option<String>,
+}
+
+/// Where on the spectrum a record is scaled to its target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SpectralPeriod {
+    /// A period, s.
+    Seconds(f64),
+    /// The bare building's natural period of this mode (1-based): `"T1"`, `"T2"`, ...
+    Mode(usize),
+}
+
+/// `scale_to`: the record scaled so that its pseudo-spectral acceleration at `period` (at the
+/// `[spectrum]` damping) is `sa_g`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScaleTo {
+    /// Target pseudo-spectral acceleration, g.
+    pub sa_g: f64,
+    /// Where.
+    pub period: SpectralPeriod,
 }
 
 #[derive(Debug, Clone, Copy, Deserialize)]
@@ -408,6 +518,10 @@ pub enum RecordSource {
 pub struct RecordSpec {
     /// Name used in outputs.
     pub name: String,
+    /// The recording it is a component of, and the component (`components = [...]`).
+    pub component_of: Option<(String, String)>,
+    /// Scaling to a spectral target, on top of `scale`.
+    pub scale_to: Option<ScaleTo>,
     /// Where it comes from.
     pub source: RecordSource,
     /// Reader options.
@@ -465,6 +579,10 @@ pub struct Scenario {
     pub report: DesignReport,
     /// The mass-ratio sweep (defaults: each ratio from 1x to 4x its value in 31 points).
     pub sweep: SweepSettings,
+    /// Response spectra settings.
+    pub spectrum: SpectrumSettings,
+    /// Scaling of the whole suite to a target spectrum.
+    pub suite_scaling: Option<SuiteScaling>,
     /// Storey height, m, where the building is given by its columns (their length): the drift
     /// ratio's denominator for the plausibility warnings; None for storey stiffnesses.
     pub storey_height_m: Option<f64>,
@@ -505,12 +623,13 @@ impl Scenario {
             return Err(fail(format!("[[records]]: {} records, above the limit of {MAX_RECORDS}", raw.records.len())));
         }
         let base = path.parent().unwrap_or(Path::new("."));
-        let records = raw
-            .records
-            .into_iter()
-            .enumerate()
-            .map(|(i, r)| record(r, base).map_err(|m| fail(format!("[[records]] #{}: {m}", i + 1))))
-            .collect::<Result<Vec<_>>>()?;
+        let mut records = Vec::new();
+        for (i, r) in raw.records.into_iter().enumerate() {
+            records.extend(records_of(r, base, floors).map_err(|m| fail(format!("[[records]] #{}: {m}", i + 1)))?);
+        }
+        if records.len() > MAX_RECORDS {
+            return Err(fail(format!("[[records]]: {} records, above the limit of {MAX_RECORDS}", records.len())));
+        }
         let mut names: Vec<&str> = records.iter().map(|r| r.name.as_str()).collect();
         names.sort_unstable();
         if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
@@ -525,6 +644,13 @@ impl Scenario {
         }
         let (design, report) = design(raw.design).map_err(|m| fail(format!("[design] {m}")))?;
         let sweep = sweep(raw.sweep, &absorbers).map_err(|m| fail(format!("[sweep] {m}")))?;
+        let spectrum = spectrum_settings(raw.spectrum).map_err(|m| fail(format!("[spectrum] {m}")))?;
+        let suite_scaling = suite_scaling(raw.scaling).map_err(|m| fail(format!("[scaling] {m}")))?;
+        if suite_scaling.is_some() && records.iter().any(|r| r.scale_to.is_some()) {
+            return Err(fail(
+                "[scaling] scales the whole suite: remove scale_to from the records, or [scaling]".into(),
+            ));
+        }
         Ok(Self {
             name: raw.name,
             path: path.to_path_buf(),
@@ -536,8 +662,49 @@ impl Scenario {
             design,
             report,
             sweep,
+            spectrum,
+            suite_scaling,
             storey_height_m,
         })
+    }
+}
+
+impl Scenario {
+    /// The scenario with the records of `files` (paths as given, format recognised from each
+    /// file): a record of the same name (the file's default name) is replaced, others are added.
+    pub fn with_record_files(mut self, files: &[PathBuf]) -> Result<Self> {
+        let floors = self.building.storey_count();
+        for f in files {
+            let text = f.to_string_lossy().into_owned();
+            let raw = RawRecord {
+                name: None,
+                file: Some(text.clone()),
+                files: None,
+                components: None,
+                columns: None,
+                format: None,
+                column: None,
+                units: None,
+                dt_s: None,
+                scale: 1.0,
+                scale_to: None,
+            };
+            let spec = record(raw, Path::new(""), None, floors)
+                .map_err(|m| scenario_error(&self.path, format!("--record {text}: {m}")))?;
+            match self.records.iter_mut().find(|r| r.name == spec.name) {
+                Some(r) => *r = spec,
+                None => self.records.push(spec),
+            }
+            // The fingerprint of a sweep covers what the command line changed.
+            self.text.push_str(&format!("\n# --record {text}\n"));
+        }
+        if self.records.len() > MAX_RECORDS {
+            return Err(scenario_error(
+                &self.path,
+                format!("{} records, above the limit of {MAX_RECORDS}", self.records.len()),
+            ));
+        }
+        Ok(self)
     }
 }
 
@@ -696,12 +863,116 @@ fn kind_label(k: KindName) -> &'static str {
     }
 }
 
-fn record(r: RawRecord, base: &Path) -> std::result::Result<RecordSpec, String> {
-    let builtin = crate::record::built_in(&r.file);
+/// The records one `[[records]]` entry stands for: one file; every file a glob or folder
+/// matches (`files`); or the components of one recording (`components`, as file extensions
+/// or, with `columns`, as columns of one file).
+fn records_of(r: RawRecord, base: &Path, floors: usize) -> std::result::Result<Vec<RecordSpec>, String> {
+    match (&r.file, &r.files) {
+        (Some(_), Some(_)) => return Err("give file or files, not both".into()),
+        (None, None) => return Err("give file (one record) or files (a glob or a folder)".into()),
+        _ => {}
+    }
+    if let Some(pattern) = r.files.clone() {
+        if r.name.is_some() || r.components.is_some() || r.columns.is_some() {
+            return Err("files = ... names each record by its file: name, components and columns go with file".into());
+        }
+        let paths = expand_files(&pattern, base)?;
+        return paths
+            .into_iter()
+            .map(|p| {
+                let file = p.to_string_lossy().into_owned();
+                record(RawRecord { file: Some(file), files: None, ..r.clone() }, Path::new(""), None, floors)
+            })
+            .collect();
+    }
+    let file = r.file.clone().unwrap_or_default();
+    let Some(components) = r.components.clone() else {
+        if r.columns.is_some() {
+            return Err("columns = [...] names the columns of components = [...]: give both".into());
+        }
+        return Ok(vec![record(r, base, None, floors)?]);
+    };
+    if components.is_empty() {
+        return Err("components is empty".into());
+    }
+    let recording = r.name.clone().unwrap_or_else(|| default_record_name(&file));
+    let mut out = Vec::new();
+    match r.columns.clone() {
+        Some(columns) => {
+            if columns.len() != components.len() {
+                return Err(format!("{} columns for {} components", columns.len(), components.len()));
+            }
+            for (c, col) in components.iter().zip(columns) {
+                let raw = RawRecord {
+                    name: Some(format!("{recording}.{c}")),
+                    column: Some(col),
+                    columns: None,
+                    components: None,
+                    ..r.clone()
+                };
+                out.push(record(raw, base, Some((recording.clone(), c.clone())), floors)?);
+            }
+        }
+        None => {
+            for c in &components {
+                let raw = RawRecord {
+                    name: Some(format!("{recording}.{c}")),
+                    file: Some(format!("{file}.{c}")),
+                    components: None,
+                    ..r.clone()
+                };
+                out.push(record(raw, base, Some((recording.clone(), c.clone())), floors)?);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The files a glob (`records/*.AT2`) or a folder (every regular file in it but hidden ones
+/// and `*.md` notes) names, relative to `base`, sorted; none is an error.
+fn expand_files(pattern: &str, base: &Path) -> std::result::Result<Vec<PathBuf>, String> {
+    let full = base.join(pattern);
+    let mut paths: Vec<PathBuf> = if full.is_dir() {
+        std::fs::read_dir(&full)
+            .map_err(|e| format!("files = {pattern:?}: cannot read the folder: {e}"))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file())
+            .filter(|p| {
+                let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+                !name.starts_with('.') && !name.to_ascii_lowercase().ends_with(".md")
+            })
+            .collect()
+    } else {
+        let text = full.to_string_lossy().into_owned();
+        glob::glob(&text)
+            .map_err(|e| format!("files = {pattern:?}: not a valid glob: {e}"))?
+            .filter_map(|p| p.ok())
+            .filter(|p| p.is_file())
+            .collect()
+    };
+    paths.sort();
+    if paths.is_empty() {
+        return Err(format!("files = {pattern:?} matches no file"));
+    }
+    if paths.len() > MAX_RECORDS {
+        return Err(format!("files = {pattern:?} matches {} files, above the limit of {MAX_RECORDS}", paths.len()));
+    }
+    Ok(paths)
+}
+
+fn record(
+    r: RawRecord,
+    base: &Path,
+    component_of: Option<(String, String)>,
+    floors: usize,
+) -> std::result::Result<RecordSpec, String> {
+    let file = r.file.clone().unwrap_or_default();
+    let builtin = crate::record::built_in(&file);
     let source = match builtin {
         Some(b) => RecordSource::BuiltIn(b),
-        None => RecordSource::File(base.join(&r.file)),
+        None => RecordSource::File(base.join(&file)),
     };
+    let scale_to = r.scale_to.clone().map(|t| scale_to(t, floors)).transpose()?;
     let units = match &r.units {
         Some(u) => Some(
             AccelerationUnits::parse(u)
@@ -728,14 +999,41 @@ fn record(r: RawRecord, base: &Path) -> std::result::Result<RecordSpec, String> 
         FormatName::Cosmos => RecordFormat::Cosmos,
     };
     let column = r.column.or(builtin.map(|b| b.column)).unwrap_or(1);
-    let name = r.name.unwrap_or_else(|| default_record_name(&r.file));
+    let name = r.name.unwrap_or_else(|| default_record_name(&file));
     check_name("name", &name)?;
     if is_reserved_record_name(&name) {
         return Err(format!(
             "name = {name:?} is reserved: {name}.csv would collide with an output of seismic (summary, design, frf, j1_..., ...); give another name"
         ));
     }
-    Ok(RecordSpec { name, source, options: ReadOptions { format, column, units, dt_s: r.dt_s }, scale: r.scale })
+    Ok(RecordSpec {
+        name,
+        component_of,
+        scale_to,
+        source,
+        options: ReadOptions { format, column, units, dt_s: r.dt_s },
+        scale: r.scale,
+    })
+}
+
+fn scale_to(t: RawScaleTo, floors: usize) -> std::result::Result<ScaleTo, String> {
+    positive("scale_to.sa_g", t.sa_g)?;
+    let period = match (t.period_s, t.period.as_deref()) {
+        (Some(p), None) => {
+            positive("scale_to.period_s", p)?;
+            SpectralPeriod::Seconds(p)
+        }
+        (None, Some(name)) => {
+            let mode = name
+                .strip_prefix('T')
+                .and_then(|m| m.parse::<usize>().ok())
+                .filter(|m| (1..=floors).contains(m))
+                .ok_or_else(|| format!("scale_to.period = {name:?}: give \"T1\" to \"T{floors}\" (a natural period of the bare building)"))?;
+            SpectralPeriod::Mode(mode)
+        }
+        _ => return Err("scale_to: give period_s (s) or period = \"T1\", not both".into()),
+    };
+    Ok(ScaleTo { sa_g: t.sa_g, period })
 }
 
 /// A record's default name: its file name less a generic extension (`.txt`, `.csv`, `.AT2`, ...);

@@ -59,6 +59,8 @@ pub struct SweepRow {
     pub j1_error_estimate: Option<f64>,
     /// What makes the row doubtful (step accuracy, plausibility), `; `-separated; empty if nothing.
     pub warnings: String,
+    /// The record's file (or built-in record) and format, station and component where known.
+    pub source: String,
 }
 
 impl SweepRow {
@@ -131,6 +133,7 @@ fn run_job(
     design_index: usize,
     evaluators: &[(f64, J1Evaluator)],
     names: &[String],
+    sources: &[String],
 ) -> Vec<SweepRow> {
     let method = scenario.sweep.designs[design_index];
     let mut specs = scenario.absorbers.clone();
@@ -157,6 +160,7 @@ fn run_job(
         status: "ok".into(),
         j1_error_estimate: None,
         warnings: String::new(),
+        source: String::new(),
     };
     // Every point's GA runs from the scenario's own seed: a row is what a single run of that
     // point gives, whatever thread computed it.
@@ -172,6 +176,7 @@ fn run_job(
     for (scale, evaluator) in evaluators {
         for (i, name) in names.iter().enumerate() {
             let mut r = row(name, *scale);
+            r.source = sources[i].clone();
             match &designed {
                 Err(e) => r.status = e.to_string(),
                 Ok(d) => {
@@ -266,6 +271,20 @@ pub fn sweep_with(
     let evaluators: Vec<(f64, J1Evaluator)> =
         scaled.iter().map(|(s, recs)| (*s, J1Evaluator::new(&bare, recs, a, scenario.storey_height_m))).collect();
     let names: Vec<String> = scenario.records.iter().map(|r| r.name.clone()).collect();
+    let sources: Vec<String> = scenario
+        .records
+        .iter()
+        .zip(records)
+        .map(|(spec, g)| {
+            let m = g.meta();
+            let mut label = format!("{} [{}", crate::app::source_label(spec), m.format);
+            for part in [&m.station, &m.component].into_iter().flatten() {
+                label.push_str(&format!(", {part}"));
+            }
+            label.push(']');
+            label
+        })
+        .collect();
     let selected: Vec<SweepPoint> =
         points(scenario).into_iter().filter(|p| shard.is_none_or(|s| p.index % s.count == s.index - 1)).collect();
     let jobs: Vec<(&SweepPoint, usize)> =
@@ -284,7 +303,7 @@ pub fn sweep_with(
         .par_iter()
         .map(|&(p, d)| {
             let rows = previous(p, d).unwrap_or_else(|| {
-                let rows = run_job(scenario, p, d, &evaluators, &names);
+                let rows = run_job(scenario, p, d, &evaluators, &names, &sources);
                 (hooks.finished)(&rows);
                 rows
             });

@@ -148,6 +148,7 @@ fn a_journal_is_resumed_only_for_the_same_records() {
             status: "ok".into(),
             j1_error_estimate: None,
             warnings: String::new(),
+            source: String::new(),
         };
         journal.append(&[marked]).unwrap();
     };

@@ -91,6 +91,7 @@ mod tests {
             status: status.into(),
             j1_error_estimate: Some(1e-4),
             warnings: String::new(),
+            source: String::new(),
         }
     }
 

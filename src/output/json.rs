@@ -19,6 +19,16 @@ struct Summary<'a> {
     gravity_m_s2: f64,
     absorbers: Vec<AbsorberOut>,
     records: Vec<RecordOut<'a>>,
+    recordings: Vec<RecordingOut<'a>>,
+}
+
+#[derive(Serialize)]
+#[allow(non_snake_case)]
+struct RecordingOut<'a> {
+    name: &'a str,
+    components: Vec<&'a str>,
+    worse_component: &'a str,
+    J1: f64,
 }
 
 #[derive(Serialize)]
@@ -47,6 +57,12 @@ struct AbsorberOut {
 struct RecordOut<'a> {
     name: &'a str,
     source: &'a str,
+    format: &'a str,
+    station: Option<&'a str>,
+    component: Option<&'a str>,
+    file_units: &'a str,
+    stated_peak: Option<&'a str>,
+    samples: usize,
     scale: f64,
     pga_m_s2: f64,
     dt_s: f64,
@@ -92,6 +108,16 @@ pub fn summary_json(report: &RunReport) -> Result<Vec<u8>> {
         gravity_m_s2: a.gravity_m_s2,
         absorbers: report.absorbers.iter().map(absorber_out).collect(),
         records: report.records.iter().map(record_out).collect(),
+        recordings: report
+            .recordings
+            .iter()
+            .map(|r| RecordingOut {
+                name: &r.name,
+                components: r.components.iter().map(|c| c.0.as_str()).collect(),
+                worse_component: r.components.iter().find(|c| c.1 == r.worse).map_or("", |c| c.0.as_str()),
+                J1: report.records[r.worse].performance.j1,
+            })
+            .collect(),
     };
     let mut bytes = serde_json::to_vec_pretty(&summary)
         .map_err(|e| Error::Output { path: "summary.json".into(), message: e.to_string() })?;
@@ -128,6 +154,12 @@ fn record_out(r: &RecordResult) -> RecordOut<'_> {
     RecordOut {
         name: &r.name,
         source: &r.source,
+        format: &r.meta.format,
+        station: r.meta.station.as_deref(),
+        component: r.meta.component.as_deref(),
+        file_units: &r.meta.units,
+        stated_peak: r.meta.stated_peak.as_deref(),
+        samples: r.samples,
         scale: r.scale,
         pga_m_s2: r.pga_m_s2,
         dt_s: r.dt_s,

@@ -7,6 +7,7 @@ mod folder;
 mod frf_out;
 pub mod journal;
 mod json;
+mod spectrum_out;
 pub mod svg;
 mod sweep_out;
 mod table;
@@ -15,6 +16,7 @@ pub use csv_out::history_csv;
 pub use design_out::{design_csv, design_json, design_table, ga_history_csv};
 pub use frf_out::{frf_files, frf_summary};
 pub use json::summary_json;
+pub use spectrum_out::{spectrum_csv, spectrum_files, spectrum_table};
 pub use sweep_out::{read_shard, read_sweep_table, sweep_files, sweep_table, sweep_table_csv};
 pub use table::run_table;
 
@@ -47,6 +49,12 @@ pub fn write_design(c: &DesignComparison, out: &mut OutputDir) -> Result<Vec<Pat
 pub fn write_frf(r: &FrfReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let files = frf_files(r)?;
     out.commit("frf", files)
+}
+
+/// Writes the spectra of `seismic spectrum` into `out`.
+pub fn write_spectrum(r: &crate::app::SpectrumReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
+    let files = spectrum_files(r)?;
+    out.commit("spectrum", files)
 }
 
 /// Writes the sweep's table, pivots, plots and summary into `out`.

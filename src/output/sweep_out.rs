@@ -35,6 +35,7 @@ pub fn sweep_table_csv(rows: &[SweepRow]) -> Result<Vec<u8>> {
             "status",
             "j1_error_estimate",
             "warnings",
+            "source",
         ])
         .map_err(fail)?;
     }

@@ -92,6 +92,34 @@ pub fn run_table(report: &RunReport) -> String {
             let _ = writeln!(s, "    {} warning(s): see stderr and summary.json", rec.warnings.len());
         }
     }
+    for rec in &report.records {
+        let m = &rec.meta;
+        let _ = writeln!(
+            s,
+            "  {}: {} from {}{}{}, {} samples at {} s in {}{}",
+            rec.name,
+            m.format,
+            rec.source,
+            m.station.as_ref().map_or_else(String::new, |st| format!(", station {st}")),
+            m.component.as_ref().map_or_else(String::new, |c| format!(", component {c}")),
+            rec.samples,
+            rec.dt_s,
+            m.units,
+            m.stated_peak.as_ref().map_or_else(String::new, |p| format!(", stated peak {p} (checked)"))
+        );
+    }
+    for r in &report.recordings {
+        let parts: Vec<String> =
+            r.components.iter().map(|(c, i)| format!("{c} {:.4}", report.records[*i].performance.j1)).collect();
+        let worse = r.components.iter().find(|c| c.1 == r.worse).map_or("", |c| c.0.as_str());
+        let _ = writeln!(
+            s,
+            "recording {}: J1 per component {}; worse {worse}: J1 = {:.4}",
+            r.name,
+            parts.join(", "),
+            report.records[r.worse].performance.j1
+        );
+    }
     s
 }
 

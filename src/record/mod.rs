@@ -25,6 +25,7 @@ pub struct GroundMotion {
     dt_s: f64,
     acc_m_s2: Vec<f64>,
     meta: RecordMeta,
+    scale: f64,
 }
 
 /// What a record file says about itself.
@@ -160,7 +161,7 @@ pub const BUILT_IN: [BuiltIn; 2] = [
         name: "kobe",
         file: "kobe_1995_jma_ns_ew.txt",
         column: 1,
-        description: "Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe, N-S",
+        description: "Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe: column 1 N-S, column 2 E-W",
         text: include_str!("../../ground_motions/kobe_1995_jma_ns_ew.txt"),
     },
 ];
@@ -184,7 +185,13 @@ impl GroundMotion {
         if let Some(i) = acc_m_s2.iter().position(|a| !a.is_finite()) {
             return fail(format!("sample {} is not finite", i + 1));
         }
-        Ok(Self { name, dt_s, acc_m_s2, meta: RecordMeta { format: "samples".into(), ..RecordMeta::default() } })
+        Ok(Self {
+            name,
+            dt_s,
+            acc_m_s2,
+            meta: RecordMeta { format: "samples".into(), ..RecordMeta::default() },
+            scale: 1.0,
+        })
     }
 
     /// The record with `meta` as what its file says about it.
@@ -196,6 +203,11 @@ impl GroundMotion {
     /// What its file says about it.
     pub fn meta(&self) -> &RecordMeta {
         &self.meta
+    }
+
+    /// The factor applied to the file's accelerations so far (every `scaled` multiplied), -.
+    pub fn scale(&self) -> f64 {
+        self.scale
     }
 
     /// Name (file or built-in name).
@@ -230,6 +242,7 @@ impl GroundMotion {
             dt_s: self.dt_s,
             acc_m_s2: self.acc_m_s2.iter().map(|a| a * factor).collect(),
             meta: self.meta.clone(),
+            scale: self.scale * factor,
         }
     }
 

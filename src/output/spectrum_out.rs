@@ -1,0 +1,81 @@
+//! Outputs of `seismic spectrum`: the spectra as CSV, the PSA plot with the building's natural
+//! periods marked, and the printed summary.
+
+use std::fmt::Write;
+
+use super::svg::{line_chart, Chart, Series};
+use crate::app::SpectrumReport;
+use crate::error::{Error, Result};
+use crate::numbers::sci;
+
+/// `spectrum.csv`: `period_s`, then per record `<name>_psa_g`, `<name>_psv_m_s`, `<name>_sd_m`.
+pub fn spectrum_csv(r: &SpectrumReport) -> Result<Vec<u8>> {
+    let fail = |e: csv::Error| Error::Output { path: "spectrum.csv".into(), message: e.to_string() };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["period_s".to_string()];
+    for rec in &r.records {
+        let name = &rec.name;
+        header.extend([format!("{name}_psa_g"), format!("{name}_psv_m_s"), format!("{name}_sd_m")]);
+    }
+    w.write_record(&header).map_err(fail)?;
+    let columns: Vec<(Vec<f64>, Vec<f64>, &[f64])> = r
+        .records
+        .iter()
+        .map(|rec| (rec.spectrum.psa_g(), rec.spectrum.psv_m_s(), rec.spectrum.sd_m.as_slice()))
+        .collect();
+    let periods = r.records.first().map_or(&[][..], |rec| rec.spectrum.periods_s.as_slice());
+    for (i, t) in periods.iter().enumerate() {
+        let mut row = vec![sci(*t)];
+        for (a, v, d) in &columns {
+            row.extend([sci(a[i]), sci(v[i]), sci(d[i])]);
+        }
+        w.write_record(&row).map_err(fail)?;
+    }
+    w.into_inner().map_err(|e| Error::Output { path: "spectrum.csv".into(), message: e.to_string() })
+}
+
+/// Every file of `seismic spectrum`: the CSV and `spectrum_psa.svg`.
+pub fn spectrum_files(r: &SpectrumReport) -> Result<Vec<(String, Vec<u8>)>> {
+    let psa: Vec<Vec<f64>> = r.records.iter().map(|rec| rec.spectrum.psa_g()).collect();
+    let periods = r.records.first().map_or(&[][..], |rec| rec.spectrum.periods_s.as_slice());
+    let top = psa.iter().flatten().copied().fold(0.0, f64::max);
+    let marks: Vec<[f64; 2]> = r.building_periods_s.iter().map(|t| [*t, *t]).collect();
+    let span = [0.0, top];
+    let mut series: Vec<Series> =
+        r.records.iter().zip(&psa).map(|(rec, y)| Series { name: rec.name.clone(), x: periods, y }).collect();
+    series.extend(marks.iter().enumerate().map(|(k, x)| Series {
+        name: format!("T{} = {:.3} s", k + 1, x[0]),
+        x,
+        y: &span,
+    }));
+    let damping = r.records.first().map_or(0.05, |rec| rec.spectrum.damping);
+    let title =
+        format!("Pseudo-acceleration spectra, {:.0} % damping, with the building's natural periods", damping * 100.0);
+    let chart = Chart { title: &title, x_label: "period T (s)", y_label: "PSA (g)" };
+    Ok(vec![
+        ("spectrum.csv".into(), spectrum_csv(r)?),
+        ("spectrum_psa.svg".into(), line_chart(&chart, &series).into_bytes()),
+    ])
+}
+
+/// The printed summary: per record its PGA, the PSA at each natural period and the spectrum's peak.
+pub fn spectrum_table(r: &SpectrumReport) -> String {
+    let mut s = String::new();
+    let periods: Vec<String> = r.building_periods_s.iter().map(|t| format!("{t:.4}")).collect();
+    let _ = writeln!(s, "scenario {}: bare building periods T = [{}] s", r.scenario, periods.join(", "));
+    let _ = write!(s, "  {:<20} {:>8} {:>10}", "record", "scale", "pga_g");
+    for k in 1..=r.building_periods_s.len() {
+        let _ = write!(s, " {:>11}", format!("psa_T{k}_g"));
+    }
+    let _ = writeln!(s, " {:>11} {:>10}", "peak_psa_g", "at_s");
+    for rec in &r.records {
+        let psa = rec.spectrum.psa_g();
+        let _ = write!(s, "  {:<20} {:>8.4} {:>10.4}", rec.name, rec.scale, rec.pga_m_s2 / crate::record::G_TO_M_S2);
+        for v in &rec.psa_at_building_periods_g {
+            let _ = write!(s, " {v:>11.4}");
+        }
+        let (i, peak) = psa.iter().enumerate().fold((0, 0.0), |m, (i, v)| if *v > m.1 { (i, *v) } else { m });
+        let _ = writeln!(s, " {peak:>11.4} {:>10.4}", rec.spectrum.periods_s[i]);
+    }
+    s
+}
