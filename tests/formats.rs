@@ -196,3 +196,14 @@ fn an_unsupported_agency_format_is_refused_as_such() {
     let err = parse(&cut).unwrap_err();
     assert!(err.contains("unsupported format") && err.contains("looks like K-NET"), "{err}");
 }
+
+#[test]
+fn cosmos_fields_that_touch_are_read_by_width() {
+    // Fortran's F10.5 writes -100.00000 in all ten columns: nothing separates it from the next.
+    let v1 = std::fs::read_to_string("tests/data/formats/cosmos/Cosmos12TimeSeriesTest.v1").unwrap();
+    let first = v1.lines().nth(46).unwrap();
+    let touching = format!("-100.00000-100.00000{}", &first[20..]);
+    let text = v1.replacen(first, &touching, 1);
+    let g = parse_record(&text, "touch.v1", &ReadOptions::default()).unwrap();
+    assert_eq!(&g.samples_m_s2()[..3], &[-1.0, -1.0, 0.0]);
+}
