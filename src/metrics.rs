@@ -92,12 +92,22 @@ pub struct History {
     pub q: Vec<f64>,
     /// DOF count (row length of `q`).
     pub dof_count: usize,
+    /// Absolute floor accelerations ẍ_j + a_g (what an accelerometer on floor j reads), one
+    /// row of `floor_count` per time, m/s².
+    pub floor_abs_acc_m_s2: Vec<f64>,
+    /// Floor count (row length of `floor_abs_acc_m_s2`).
+    pub floor_count: usize,
 }
 
 impl History {
     /// DOF `dof` at sample `i`.
     pub fn value(&self, i: usize, dof: usize) -> f64 {
         self.q[i * self.dof_count + dof]
+    }
+
+    /// Absolute acceleration of floor `floor` (0-based) at sample `i`, m/s².
+    pub fn floor_abs_acc(&self, i: usize, floor: usize) -> f64 {
+        self.floor_abs_acc_m_s2[i * self.floor_count + floor]
     }
 }
 
@@ -126,6 +136,7 @@ impl ResponseRecorder {
             response_floor: layout.response_floor,
             absorber_is_pendulum: layout.absorbers.iter().map(|&(_, _, p)| p).collect(),
         };
+        let floors = layout.floors;
         Self {
             layout,
             peaks,
@@ -133,7 +144,7 @@ impl ResponseRecorder {
             count: 0,
             keep_every,
             until_kept: 0,
-            history: History { dof_count: dofs, ..History::default() },
+            history: History { dof_count: dofs, floor_count: floors, ..History::default() },
         }
     }
 
@@ -183,6 +194,7 @@ impl Recorder for ResponseRecorder {
                 self.history.time_s.push(t_s);
                 self.history.ground_m_s2.push(a_g);
                 self.history.q.extend_from_slice(s.q);
+                self.history.floor_abs_acc_m_s2.extend(s.a[..nf].iter().map(|a| a + a_g));
                 self.until_kept = k;
             }
             self.until_kept -= 1;

@@ -56,7 +56,7 @@ fn run_writes_summary_and_histories() {
     let csv = std::fs::read_to_string(out.join("kobe.csv")).unwrap();
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
-    assert_eq!(header, "time_s,ground_acc_m_s2,x1_m,x2_m,absorber1_theta_rad,absorber2_x_m,x2_uncontrolled_m,x2_normalised,x2_uncontrolled_normalised");
+    assert_eq!(header, "time_s,ground_acc_m_s2,x1_m,x2_m,absorber1_theta_rad,absorber2_x_m,x2_uncontrolled_m,x2_normalised,x2_uncontrolled_normalised,a1_abs_m_s2,a2_abs_m_s2");
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 6000);
     // The normalised columns are x2 over the uncontrolled peak, and the uncontrolled one peaks at 1.

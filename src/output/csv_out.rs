@@ -1,5 +1,6 @@
 //! Time-history CSV of one record: every DOF, the uncontrolled response and the normalised
-//! displacement, one row per record sample.
+//! displacement and the absolute floor accelerations (what accelerometers read), one row per
+//! record sample.
 
 use crate::app::RunReport;
 use crate::error::{Error, Result};
@@ -21,6 +22,7 @@ pub fn history_columns(report: &RunReport) -> Vec<String> {
     cols.push(format!("x{r}_uncontrolled_m"));
     cols.push(format!("x{r}_normalised"));
     cols.push(format!("x{r}_uncontrolled_normalised"));
+    cols.extend((1..=floors).map(|j| format!("a{j}_abs_m_s2")));
     cols
 }
 
@@ -43,6 +45,7 @@ pub fn history_csv(report: &RunReport, index: usize) -> Result<Vec<u8>> {
         row.push(sci(unc));
         row.push(sci(h.value(i, r) / peak_unc));
         row.push(sci(unc / peak_unc));
+        row.extend((0..h.floor_count).map(|j| sci(h.floor_abs_acc(i, j))));
         w.write_record(&row).map_err(fail)?;
     }
     w.into_inner().map_err(|e| Error::Output { path: format!("{}.csv", rec.name).into(), message: e.to_string() })
