@@ -74,7 +74,7 @@ pub fn converge<T>(
             warnings.push(format!(
                 "step error: J1 and the peaks change by {change:.1e} between step_s = {:.4e} s and half of it (estimated error {estimate:.1e}, above accuracy = {}): give a smaller step_s",
                 step(coarse.0),
-                control.accuracy
+                crate::numbers::show(control.accuracy)
             ));
         }
         return Ok(Converged { result: coarse.1, substeps: coarse.0, error_estimate: Some(estimate), warnings });
@@ -92,12 +92,18 @@ pub fn converge<T>(
         change = next;
     }
     let estimate = change / 3.0;
-    if estimate > control.accuracy || irregular {
+    if estimate > control.accuracy && !irregular {
+        warnings.push(format!(
+            "step error: the estimated error {estimate:.1e} is still above accuracy = {} at the finest step tried ({:.4e} s, 1/8 of the starting step): give a smaller step_s or a looser accuracy",
+            crate::numbers::show(control.accuracy),
+            step(fine.0)
+        ));
+    } else if irregular {
         warnings.push(format!(
             "ill-conditioned: J1 and the peaks change by {change:.1e} between steps {:.4e} s and {:.4e} s and do not settle as the step shrinks (estimated error {estimate:.1e}, accuracy = {}); the response is sensitive to small changes (a pendulum whirling past 180 degrees is chaotic): treat these numbers with caution",
             step(coarse.0),
             step(fine.0),
-            control.accuracy
+            crate::numbers::show(control.accuracy)
         ));
     }
     Ok(Converged { result: fine.1, substeps: fine.0, error_estimate: Some(estimate), warnings })

@@ -30,6 +30,9 @@ pub const STEPS_PER_SHORTEST_PERIOD: f64 = 200.0;
 /// Smallest peak ground acceleration analysed, m/s²: below it the responses fall towards the
 /// floating-point underflow range, where J1 (a ratio of two of them) loses its meaning.
 pub const MIN_PGA_M_S2: f64 = 1e-9;
+/// Largest peak ground acceleration analysed, m/s² (100 g: beyond any earthquake or shake
+/// table; larger values are misread units or scales).
+pub const MAX_PGA_M_S2: f64 = 1000.0;
 
 /// Everything a `run` computed.
 #[derive(Debug, Clone)]
@@ -199,6 +202,15 @@ pub fn check_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<()
                 message: "every sample is zero (after scaling): there is no motion, and J1 is undefined".into(),
             });
         }
+        if g.pga_m_s2() > MAX_PGA_M_S2 {
+            return Err(Error::Record {
+                source_name: spec.name.clone(),
+                message: format!(
+                    "the peak acceleration is {} m/s2 after scaling, above {MAX_PGA_M_S2} m/s2 (100 g): check the units and scale",
+                    crate::numbers::show(g.pga_m_s2())
+                ),
+            });
+        }
         if g.pga_m_s2() < MIN_PGA_M_S2 {
             return Err(Error::Record {
                 source_name: spec.name.clone(),
@@ -221,8 +233,10 @@ fn check_bands(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> {
             return Err(Error::Scenario {
                 path: scenario.path.clone(),
                 message: format!(
-                    "[design] bands_hz reaches {top} Hz, beyond the {nyquist} Hz Nyquist frequency of record {:?}",
-                    spec.name
+                    "[design] bands_hz reaches {top} Hz, beyond the {} Hz Nyquist frequency of record {:?} (sampled every {} s: is that its step?)",
+                    crate::numbers::show(nyquist),
+                    spec.name,
+                    crate::numbers::show(g.dt_s())
                 ),
             });
         }
@@ -594,7 +608,12 @@ pub fn check_work(scenario: &Scenario, records: &[GroundMotion], runs: f64) -> R
     }
     let a = &scenario.analysis;
     let structure = preview_structure(scenario)?;
-    let factor = if a.error_estimate { 3.0 } else { 1.0 };
+    // h alone, or h and h/2 and, at the default step, refinement down to h/8: 1 + 2 + 4 + 8.
+    let factor = match (a.error_estimate, a.step_s) {
+        (false, _) => 1.0,
+        (true, Some(_)) => 3.0,
+        (true, None) => 15.0,
+    };
     let target_s = a.step_s.unwrap_or_else(|| shortest_period_s(&structure) / STEPS_PER_SHORTEST_PERIOD);
     let per_interval = |g: &GroundMotion| (g.dt_s() / target_s * (1.0 - 1e-9)).ceil().max(1.0);
     let total: f64 =
@@ -687,24 +706,25 @@ fn design_inner(scenario: &Scenario, records: &[GroundMotion]) -> Result<DesignC
 }
 
 /// True when the scenario is the paper's case: its building (Table 1 and §4's damping) with a
-/// pendulum on floor 2 tuned to mode 1 and a spring-mass on floor 2 tuned to mode 2, given by
-/// mass ratios — where the paper's own results (Table 3) apply.
+/// pendulum on floor 2 tuned to mode 1 (μ1 = 0.12) and a spring-mass on floor 2 tuned to mode 2
+/// (μ2 = 0.052) — where the paper's own results (Table 3) apply.
 pub fn is_paper_case(scenario: &Scenario) -> bool {
     let paper = crate::scenario::paper_building();
     let close =
         |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 * y.abs());
     let b = &scenario.building;
-    let shape = |i: usize, kind: KindName, mode: usize| {
-        scenario.absorbers.get(i).is_some_and(|a| {
-            a.kind == kind && a.floor == 2 && a.mode == Some(mode) && matches!(a.mass, MassSpec::Ratio(_))
-        })
+    let shape = |i: usize, kind: KindName, mode: usize, mu: f64| {
+        scenario
+            .absorbers
+            .get(i)
+            .is_some_and(|a| a.kind == kind && a.floor == 2 && a.mode == Some(mode) && a.mass == MassSpec::Ratio(mu))
     };
     close(b.masses_kg(), paper.masses_kg())
         && close(b.storey_stiffness_n_per_m(), paper.storey_stiffness_n_per_m())
         && close(b.damping_ratios(), paper.damping_ratios())
         && scenario.absorbers.len() == 2
-        && shape(0, KindName::Pendulum, 1)
-        && shape(1, KindName::SpringMass, 2)
+        && shape(0, KindName::Pendulum, 1, crate::scenario::PAPER_MASS_RATIOS[0])
+        && shape(1, KindName::SpringMass, 2, crate::scenario::PAPER_MASS_RATIOS[1])
 }
 
 /// Frequency-response curves of one absorber's mass-ratio family (paper Figs. 9-12).

@@ -65,6 +65,9 @@ pub enum Command {
         /// Folders written by `seismic sweep --shard`.
         #[arg(required = true)]
         shards: Vec<PathBuf>,
+        /// The `--record` files the shards were run with (repeatable).
+        #[arg(long = "record", value_name = "FILE")]
+        records: Vec<PathBuf>,
     },
     /// Writes the validation report (validation.md) against independent references.
     Validate {

@@ -14,7 +14,8 @@ fn main() -> ExitCode {
     match execute(args.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("seismic: {e:#}");
+            // One line, whatever the message holds (a path with a line break).
+            eprintln!("seismic: {}", format!("{e:#}").replace('\n', "\\n"));
             ExitCode::FAILURE
         }
     }
@@ -27,10 +28,9 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         | cli::Command::Design { scenario, out, records }
         | cli::Command::Frf { scenario, out, records }
         | cli::Command::Spectrum { scenario, out, records }
-        | cli::Command::Sweep { scenario, out, records, .. } => (scenario, out, records),
-        cli::Command::Merge { scenario, out, .. } | cli::Command::Validate { scenario, out, .. } => {
-            (scenario, out, &none)
-        }
+        | cli::Command::Sweep { scenario, out, records, .. }
+        | cli::Command::Merge { scenario, out, records, .. } => (scenario, out, records),
+        cli::Command::Validate { scenario, out, .. } => (scenario, out, &none),
     };
     let (path, out) = (path.clone(), out.clone());
     let scenario = Scenario::load(&path)?.with_record_files(extra)?;
@@ -54,7 +54,7 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
             if let Some(b) = &bar {
                 b.finish_and_clear();
             }
-            print!("{}", seismic::output::run_table(&report));
+            say(&seismic::output::run_table(&report));
             let files = seismic::output::write_run(&report, &mut folder)?;
             for r in &report.records {
                 for w in &r.warnings {
@@ -66,14 +66,16 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         cli::Command::Design { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
             let comparison = seismic::app::design_records(&scenario, &records)?;
-            print!("{}", seismic::output::design_table(&comparison));
+            say(&seismic::output::design_table(&comparison));
             seismic::output::write_design(&comparison, &mut folder)?
         }
         cli::Command::Sweep { shard, .. } => sweep(&scenario, &records, shard, &dir, &inputs)?,
         cli::Command::Merge { shards, .. } => {
             let fingerprint = seismic::sweep::fingerprint(&scenario, &records);
-            let tables =
-                shards.iter().map(|d| seismic::output::read_shard(d, &fingerprint)).collect::<Result<Vec<_>, _>>()?;
+            let tables = shards
+                .iter()
+                .map(|d| Ok((d.display().to_string(), seismic::output::read_shard(d, &fingerprint)?)))
+                .collect::<Result<Vec<_>, seismic::Error>>()?;
             let mut folder = OutputDir::open(&dir, &inputs)?;
             let rows = seismic::sweep::merge(&scenario, tables)?;
             let files = write_sweep_outputs(&scenario, &rows, &fingerprint, &mut folder)?;
@@ -89,7 +91,7 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
             }
             let text = seismic::validate::markdown(&v, &command);
             let failing = v.checks.iter().filter(|c| !c.passes()).count();
-            println!("{} checks, {failing} outside their tolerance", v.checks.len());
+            say(&format!("{}\n", seismic::validate::tally(&v)));
             let files = folder.commit("validate", vec![("validation.md".to_string(), text.into_bytes())])?;
             if failing > 0 {
                 anyhow::bail!(
@@ -103,17 +105,17 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         cli::Command::Spectrum { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
             let report = seismic::app::spectra(&scenario, &records);
-            print!("{}", seismic::output::spectrum_table(&report));
+            say(&seismic::output::spectrum_table(&report));
             seismic::output::write_spectrum(&report, &mut folder)?
         }
         cli::Command::Frf { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
             let report = seismic::app::frf_records(&scenario, &records)?;
-            print!("{}", seismic::output::frf_summary(&report));
+            say(&seismic::output::frf_summary(&report));
             seismic::output::write_frf(&report, &mut folder)?
         }
     };
-    println!("wrote {} files to {}", files.len(), dir.display());
+    say(&format!("wrote {} files to {}\n", files.len(), dir.display()));
     Ok(())
 }
 
@@ -125,6 +127,19 @@ fn input_files(scenario: &Scenario) -> Vec<PathBuf> {
         RecordSource::BuiltIn(_) => None,
     }));
     files
+}
+
+/// Prints to stdout. The files are the results: a closed or full stdout (`| head`, `> /dev/full`)
+/// loses only the printed copy, said once on stderr, and never stops the run.
+fn say(text: &str) {
+    use std::io::Write;
+    static WARNED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        if e.kind() != std::io::ErrorKind::BrokenPipe && !WARNED.swap(true, std::sync::atomic::Ordering::Relaxed) {
+            eprintln!("seismic: warning: cannot print to stdout ({e}); the files are written all the same");
+        }
+    }
 }
 
 /// `seismic sweep`: checked, locked, journalled (resumable), written, and failed when any row failed.
@@ -209,7 +224,7 @@ fn write_sweep_outputs(
     fingerprint: &str,
     folder: &mut OutputDir,
 ) -> anyhow::Result<Vec<PathBuf>> {
-    print!("{}", seismic::output::sweep_table(scenario, rows));
+    say(&seismic::output::sweep_table(scenario, rows));
     Ok(seismic::output::write_sweep(scenario, rows, fingerprint, folder)?)
 }
 

@@ -74,7 +74,8 @@ pub fn run_warnings(
     if let Some(h) = requested_step_s {
         if (step_s - h).abs() > 1e-9 * h {
             out.push(format!(
-                "step_s = {h} s was rounded to {step_s:.6e} s to fit a whole number of steps in the {} s record interval",
+                "step_s = {} s was rounded to {step_s:.6e} s to fit a whole number of steps in the {} s record interval",
+                crate::numbers::show(h),
                 ground.dt_s()
             ));
         }

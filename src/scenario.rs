@@ -23,6 +23,8 @@ pub const PAPER_COLUMN_LENGTH_M: f64 = 0.210;
 pub const PAPER_COLUMN_INERTIA_M4: f64 = 1.667e-12;
 /// Paper Table 1 (corrected units slip, docs/model.md §1): steel, 190 GPa.
 pub const PAPER_COLUMN_MODULUS_PA: f64 = 190e9;
+/// Paper §4, Table 3: the absorbers' mass ratios μ1 (pendulum, mode 1) and μ2 (spring-mass, mode 2).
+pub const PAPER_MASS_RATIOS: [f64; 2] = [0.12, 0.052];
 /// Paper §4: modal damping ratios of the bare building.
 pub const PAPER_DAMPING_RATIOS: [f64; 2] = [0.025, 0.01];
 
@@ -35,6 +37,20 @@ pub const MAX_NAME_BYTES: usize = 100;
 pub const MAX_SWEEP_POINTS: usize = 100_000;
 /// Most record scale factors of a sweep.
 pub const MAX_SCALES: usize = 100;
+/// Largest absorber mass as a ratio to the equivalent (or, for `mass_kg`, the building's) mass.
+pub const MAX_MASS_RATIO: f64 = 10.0;
+/// Largest damping ratio of a manual absorber (far past critical: the absorber is locked).
+pub const MAX_ABSORBER_DAMPING_RATIO: f64 = 10.0;
+/// Most Newton iterations per step.
+pub const MAX_NEWTON_ITERATIONS: usize = 1000;
+/// Most storeys of a building (the model is dense: a step costs the cube of its size).
+pub const MAX_FLOORS: usize = 50;
+/// Most absorbers.
+pub const MAX_ABSORBERS: usize = 20;
+/// Most cost evaluations of a GA design: population × max_generations.
+pub const MAX_GA_EVALUATIONS: usize = 10_000_000;
+/// Most amplitude values `seismic frf` computes: frf_points × (designs + family curves).
+pub const MAX_FRF_VALUES: usize = 10_000_000;
 /// Most records of a scenario.
 pub const MAX_RECORDS: usize = 1_000;
 /// Largest GA population.
@@ -583,6 +599,8 @@ pub struct Scenario {
     pub spectrum: SpectrumSettings,
     /// Scaling of the whole suite to a target spectrum.
     pub suite_scaling: Option<SuiteScaling>,
+    /// Folders of `files = ...` record suites (no output may go there).
+    pub record_folders: Vec<PathBuf>,
     /// Storey height, m, where the building is given by its columns (their length): the drift
     /// ratio's denominator for the plausibility warnings; None for storey stiffnesses.
     pub storey_height_m: Option<f64>,
@@ -607,6 +625,15 @@ impl Scenario {
         check_name("name", &raw.name).map_err(fail)?;
         let (building, storey_height_m) = building(raw.building).map_err(|m| fail(format!("[building] {m}")))?;
         let floors = building.storey_count();
+        if floors > MAX_FLOORS {
+            return Err(fail(format!("[building] {floors} floors, above the limit of {MAX_FLOORS}")));
+        }
+        if raw.absorbers.len() > MAX_ABSORBERS {
+            return Err(fail(format!(
+                "[[absorbers]]: {} absorbers, above the limit of {MAX_ABSORBERS}",
+                raw.absorbers.len()
+            )));
+        }
         let absorbers = raw
             .absorbers
             .into_iter()
@@ -624,6 +651,19 @@ impl Scenario {
         }
         let base = path.parent().unwrap_or(Path::new("."));
         let mut records = Vec::new();
+        let record_folders: Vec<PathBuf> = raw
+            .records
+            .iter()
+            .filter_map(|r| r.files.as_ref())
+            .map(|pattern| {
+                let full = base.join(pattern);
+                if full.is_dir() {
+                    full
+                } else {
+                    full.parent().map_or_else(|| PathBuf::from("."), Path::to_path_buf)
+                }
+            })
+            .collect();
         for (i, r) in raw.records.into_iter().enumerate() {
             records.extend(records_of(r, base, floors).map_err(|m| fail(format!("[[records]] #{}: {m}", i + 1)))?);
         }
@@ -643,6 +683,14 @@ impl Scenario {
             return Err(fail(m.into()));
         }
         let (design, report) = design(raw.design).map_err(|m| fail(format!("[design] {m}")))?;
+        let by_ratio = absorbers.iter().filter(|a| matches!(a.mass, MassSpec::Ratio(_))).count();
+        let curves = 2 + report.methods.len() + by_ratio * 2 * report.family_multipliers.len();
+        if report.frf_points.saturating_mul(curves) > MAX_FRF_VALUES {
+            return Err(fail(format!(
+                "[design] frf_points × curves = {} × {curves} is above the limit of {MAX_FRF_VALUES} values: give fewer frf_points or family_multipliers",
+                report.frf_points
+            )));
+        }
         let sweep = sweep(raw.sweep, &absorbers).map_err(|m| fail(format!("[sweep] {m}")))?;
         let spectrum = spectrum_settings(raw.spectrum).map_err(|m| fail(format!("[spectrum] {m}")))?;
         let suite_scaling = suite_scaling(raw.scaling).map_err(|m| fail(format!("[scaling] {m}")))?;
@@ -664,6 +712,7 @@ impl Scenario {
             sweep,
             spectrum,
             suite_scaling,
+            record_folders,
             storey_height_m,
         })
     }
@@ -674,6 +723,7 @@ impl Scenario {
     /// file): a record of the same name (the file's default name) is replaced, others are added.
     pub fn with_record_files(mut self, files: &[PathBuf]) -> Result<Self> {
         let floors = self.building.storey_count();
+        let mut seen: Vec<String> = Vec::new();
         for f in files {
             let text = f.to_string_lossy().into_owned();
             let raw = RawRecord {
@@ -691,6 +741,13 @@ impl Scenario {
             };
             let spec = record(raw, Path::new(""), None, floors)
                 .map_err(|m| scenario_error(&self.path, format!("--record {text}: {m}")))?;
+            if seen.contains(&spec.name) {
+                return Err(scenario_error(
+                    &self.path,
+                    format!("--record {text}: another --record file is also named {:?}; rename one", spec.name),
+                ));
+            }
+            seen.push(spec.name.clone());
             match self.records.iter_mut().find(|r| r.name == spec.name) {
                 Some(r) => *r = spec,
                 None => self.records.push(spec),
@@ -810,6 +867,9 @@ fn absorber(
         (Some(_), Some(_)) => return Err("give mass_ratio or mass_kg, not both".into()),
         (Some(mu), None) => {
             positive("mass_ratio", mu)?;
+            if mu > MAX_MASS_RATIO {
+                return Err(format!("mass_ratio = {} is above {MAX_MASS_RATIO}: an absorber heavier than the building is not a vibration absorber", crate::numbers::show(mu)));
+            }
             if mu < MIN_ABSORBER_MASS_FRACTION {
                 return Err(format!(
                     "mass_ratio = {} is below {MIN_ABSORBER_MASS_FRACTION:e}: so light an absorber does nothing measurable and leaves the mass matrix singular", crate::numbers::show(mu)
@@ -822,6 +882,12 @@ fn absorber(
         }
         (None, Some(m)) => {
             positive("mass_kg", m)?;
+            if m > MAX_MASS_RATIO * building_mass_kg {
+                return Err(format!(
+                    "mass_kg = {} is above {MAX_MASS_RATIO} times the building's {building_mass_kg} kg: not a vibration absorber",
+                    crate::numbers::show(m)
+                ));
+            }
             if m < MIN_ABSORBER_MASS_FRACTION * building_mass_kg {
                 return Err(format!(
                     "mass_kg = {} is below {MIN_ABSORBER_MASS_FRACTION:e} of the building's {building_mass_kg} kg: so light an absorber does nothing measurable and leaves the mass matrix singular", crate::numbers::show(m)
@@ -837,7 +903,21 @@ fn absorber(
             let d = damp.ok_or_else(|| format!("tuning = \"manual\" needs {damp_key}"))?;
             positive(stiff_key, s)?;
             if !(d.is_finite() && d >= 0.0) {
-                return Err(format!("{damp_key} = {d} must be zero or positive"));
+                return Err(format!("{damp_key} = {} must be zero or positive", crate::numbers::show(d)));
+            }
+            let plausible_length = a.kind == KindName::SpringMass || (1e-3..=100.0).contains(&s);
+            if let (MassSpec::Kilograms(m), true) = (mass, plausible_length) {
+                let zeta = match a.kind {
+                    KindName::Pendulum => d / (2.0 * m * s * s * (STANDARD_GRAVITY_M_S2 / s).sqrt()),
+                    KindName::SpringMass => d / (2.0 * (s * m).sqrt()),
+                };
+                if !(zeta <= MAX_ABSORBER_DAMPING_RATIO) {
+                    return Err(format!(
+                        "{damp_key} = {} gives a damping ratio of {} (limit {MAX_ABSORBER_DAMPING_RATIO}): the absorber would be locked to its floor",
+                        crate::numbers::show(d),
+                        crate::numbers::show(crate::numbers::tidy(zeta))
+                    ));
+                }
             }
             Some((s, d))
         }
@@ -1067,12 +1147,16 @@ fn analysis(a: RawAnalysis, floors: usize) -> std::result::Result<AnalysisSettin
     let mut newton = NewtonSettings::default();
     if let Some(t) = a.newton_tolerance {
         positive("newton_tolerance", t)?;
+        if !(1e-15..=1e-2).contains(&t) {
+            return Err(format!("newton_tolerance = {} must lie in [1e-15, 1e-2] (relative)", crate::numbers::show(t)));
+        }
         newton.tolerance = t;
     }
     if let Some(m) = a.max_iterations {
         if m == 0 {
             return Err("max_iterations must be at least 1".into());
         }
+        at_most("max_iterations", m, MAX_NEWTON_ITERATIONS)?;
         newton.max_iterations = m;
     }
     let mut dopri = DopriSettings::default();
@@ -1119,7 +1203,11 @@ fn at_most(key: &str, value: usize, limit: usize) -> std::result::Result<(), Str
 
 fn ordered_pair(key: &str, p: [f64; 2]) -> std::result::Result<(f64, f64), String> {
     if !(p[0].is_finite() && p[1].is_finite()) || p[0] > p[1] {
-        return Err(format!("{key} = [{}, {}]: the lower bound must not exceed the upper", p[0], p[1]));
+        return Err(format!(
+            "{key} = [{}, {}]: the lower bound must not exceed the upper",
+            crate::numbers::show(p[0]),
+            crate::numbers::show(p[1])
+        ));
     }
     Ok((p[0], p[1]))
 }
@@ -1185,6 +1273,12 @@ fn design(d: RawDesign) -> std::result::Result<(DesignSettings, DesignReport), S
     }
     ga.max_generations = d.max_generations.unwrap_or(ga.max_generations);
     at_most("max_generations", ga.max_generations, MAX_GENERATIONS)?;
+    if ga.population.saturating_mul(ga.max_generations) > MAX_GA_EVALUATIONS {
+        return Err(format!(
+            "population × max_generations = {} × {} is above the limit of {MAX_GA_EVALUATIONS} cost evaluations (about 400 s)",
+            ga.population, ga.max_generations
+        ));
+    }
     ga.stall_generations = d.stall_generations.unwrap_or(ga.stall_generations).max(1);
     s.ga = ga;
     s.seed = d.seed.unwrap_or(s.seed);
@@ -1203,6 +1297,12 @@ fn design(d: RawDesign) -> std::result::Result<(DesignSettings, DesignReport), S
     }
     let frf_max_hz = d.frf_max_hz.unwrap_or(10.0);
     positive("frf_max_hz", frf_max_hz)?;
+    if frf_max_hz > 1e4 {
+        return Err(format!(
+            "frf_max_hz = {} is above 10 kHz, past any structural response",
+            crate::numbers::show(frf_max_hz)
+        ));
+    }
     let frf_points = d.frf_points.unwrap_or(1001);
     if frf_points < 2 {
         return Err(format!("frf_points = {frf_points}: give at least 2"));

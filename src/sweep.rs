@@ -211,13 +211,14 @@ pub struct SweepHooks<'a> {
     pub progress: &'a (dyn Fn(usize, usize) + Sync),
 }
 
-/// The fingerprint of a sweep: SHA-256 over the program version, the scenario's text and
+/// The fingerprint of a sweep: SHA-256 over the program version and build (a hash of its
+/// sources, `build.rs`), the scenario's text and
 /// every record as read (name, step, samples), which is everything a row depends on. A journal
 /// or shard with another fingerprint was made by another sweep.
 pub fn fingerprint(scenario: &Scenario, records: &[GroundMotion]) -> String {
     use sha2::{Digest, Sha256};
     let mut h = Sha256::new();
-    h.update(format!("seismic {}\n", env!("CARGO_PKG_VERSION")));
+    h.update(format!("seismic {} build {}\n", env!("CARGO_PKG_VERSION"), env!("SEISMIC_BUILD_ID")));
     h.update(scenario.text.as_bytes());
     for (g, spec) in records.iter().zip(&scenario.records) {
         h.update(spec.name.as_bytes());
@@ -326,7 +327,7 @@ pub fn sweep(
 
 /// Joins shard tables into the table one unsharded run writes: every expected row exactly once,
 /// in order.
-pub fn merge(scenario: &Scenario, tables: Vec<Vec<SweepRow>>) -> Result<Vec<SweepRow>> {
+pub fn merge(scenario: &Scenario, tables: Vec<(String, Vec<SweepRow>)>) -> Result<Vec<SweepRow>> {
     let designs: Vec<&str> = scenario.sweep.designs.iter().map(|d| d.label()).collect();
     let records: Vec<&str> = scenario.records.iter().map(|r| r.name.as_str()).collect();
     let scales = &scenario.sweep.scales;
@@ -337,7 +338,9 @@ pub fn merge(scenario: &Scenario, tables: Vec<Vec<SweepRow>>) -> Result<Vec<Swee
         Some((r.point, d, s, rec))
     };
     let mut keyed = Vec::new();
-    for row in tables.into_iter().flatten() {
+    let labels: Vec<String> = tables.iter().map(|(l, _)| l.clone()).collect();
+    for (shard, row) in tables.into_iter().enumerate().flat_map(|(k, (_, rows))| rows.into_iter().map(move |r| (k, r)))
+    {
         let k = key(&row).ok_or_else(|| {
             merge_error(
                 scenario,
@@ -347,22 +350,25 @@ pub fn merge(scenario: &Scenario, tables: Vec<Vec<SweepRow>>) -> Result<Vec<Swee
                 ),
             )
         })?;
-        keyed.push((k, row));
+        keyed.push((k, shard, row));
     }
     keyed.sort_by(|a, b| a.0.cmp(&b.0));
     if let Some(w) = keyed.windows(2).find(|w| w[0].0 == w[1].0) {
-        return Err(merge_error(scenario, format!("point {} appears in two shards", w[0].1.point)));
+        return Err(merge_error(
+            scenario,
+            format!("point {} appears in two shards: {} and {}", w[0].2.point, labels[w[0].1], labels[w[1].1]),
+        ));
     }
     let expected = points(scenario).len() * designs.len() * scales.len() * records.len();
     if keyed.len() != expected {
-        let present: std::collections::BTreeSet<usize> = keyed.iter().map(|(k, _)| k.0).collect();
+        let present: std::collections::BTreeSet<usize> = keyed.iter().map(|(k, _, _)| k.0).collect();
         let missing: Vec<usize> = (0..points(scenario).len()).filter(|p| !present.contains(p)).take(10).collect();
         return Err(merge_error(
             scenario,
             format!("{} of {expected} rows present; missing points include {missing:?}", keyed.len()),
         ));
     }
-    Ok(keyed.into_iter().map(|(_, r)| r).collect())
+    Ok(keyed.into_iter().map(|(_, _, r)| r).collect())
 }
 
 fn merge_error(scenario: &Scenario, message: String) -> Error {

@@ -316,20 +316,24 @@ fn validate_inner(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
     Ok(Validation { scenario: s.name.clone(), checks, convergence_errors_m: convergence(s)?, energy })
 }
 
+/// `N checks, F outside their tolerance; I more rows shown for information`, as the report says.
+pub fn tally(v: &Validation) -> String {
+    let failing = v.checks.iter().filter(|c| !c.passes()).count();
+    let informational = v.checks.iter().filter(|c| c.informational).count();
+    format!(
+        "{} checks, {failing} outside their tolerance; {informational} more rows shown for information.",
+        v.checks.len() - informational
+    )
+}
+
 /// The report as Markdown.
 pub fn markdown(v: &Validation, command: &str) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let _ = writeln!(s, "# Validation report\n\nWritten by `{command}` from scenario `{}`; every number below is computed by that command, none typed by hand.", v.scenario);
-    let failing = v.checks.iter().filter(|c| !c.passes()).count();
-    let informational = v.checks.iter().filter(|c| c.informational).count();
     let largest =
         |section: &str| v.checks.iter().filter(|c| c.section == section).map(Check::difference).fold(0.0, f64::max);
-    let _ = writeln!(
-        s,
-        "\n{} checks, {failing} outside their tolerance; {informational} more rows shown for information.\n",
-        v.checks.len() - informational
-    );
+    let _ = writeln!(s, "\n{}\n", tally(v));
     let mut section = "";
     for c in &v.checks {
         if c.section != section {

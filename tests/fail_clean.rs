@@ -712,3 +712,230 @@ fn generated_values_print_without_float_noise() {
     // 0.0368115 g × 9.80665 m/s² per g = 0.360997496475 m/s² exactly (368115 × 980665 = 360 997 496 475).
     assert!(csv.lines().nth(2).unwrap().starts_with("0.010000,3.60997496475e-1,"), "{csv}");
 }
+
+// Found by an independent red-team pass of the above; each failed before its fix.
+#[test]
+fn red_team_wrong_answers_are_now_errors() {
+    let (dir, path) = setup("rt-commas", "[[records]]\nfile = \"eu.csv\"\nunits = \"m/s2\"\ndt_s = 0.01\n", "");
+    std::fs::write(dir.join("eu.csv"), "acc (m/s2);vel\n0,0000;0,0000\n2,9876;0,0000\n-1,5000;0,0000\n0,0000;0,0000\n")
+        .unwrap();
+    let (code, _, err) = seismic(&["run", s(&path), "--out", s(&dir.join("o"))]);
+    assert_clean_failure(code, &err, &["eu.csv", "line 2", "decimal commas are not read"]);
+    let (dir, path) = setup("rt-units", "[[records]]\nfile = \"u.txt\"\ndt_s = 0.01\n", "");
+    std::fs::write(dir.join("u.txt"), "% PGA = 0.10 g (0.98 m/s2); acceleration in g\n0\n0.1\n-0.05\n0\n").unwrap();
+    let (code, _, err) = seismic(&["run", s(&path), "--out", s(&dir.join("o"))]);
+    assert_clean_failure(code, &err, &["u.txt", "states its units two ways", "give units"]);
+    std::fs::write(&path, format!("{PAPER}[[records]]\nfile = \"u.txt\"\ndt_s = 0.01\nunits = \"g\"\n")).unwrap();
+    let (code, _, err) = seismic(&["run", s(&path), "--out", s(&dir.join("o"))]);
+    assert_eq!(code, 0, "the scenario's units decide: {err}");
+    // Two --record files of one name.
+    let (dir, path) = setup("rt-record", QUAKE, "");
+    for sub in ["a", "b"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        std::fs::write(dir.join(sub).join("q.txt"), RECORD).unwrap();
+    }
+    let (code, _, err) = seismic(&[
+        "run",
+        s(&path),
+        "--out",
+        s(&dir.join("o")),
+        "--record",
+        s(&dir.join("a/q.txt")),
+        "--record",
+        s(&dir.join("b/q.txt")),
+    ]);
+    assert_clean_failure(code, &err, &["--record", "also named \"q\""]);
+    // The paper's building with other mass ratios is not the paper's case.
+    let (dir, path) = setup("rt-paper", "[[records]]\nfile = \"elcentro\"\n", "");
+    std::fs::write(&path, format!("{}[[records]]\nfile = \"elcentro\"\n", PAPER.replace("0.12", "0.3"))).unwrap();
+    let (code, stdout, err) = seismic(&["design", s(&path), "--out", s(&dir.join("d"))]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!stdout.contains("paper-ga"), "{stdout}");
+}
+
+#[test]
+fn red_team_an_unmet_accuracy_on_a_regular_case_is_a_step_error_not_chaos() {
+    let dir = common::scratch("fc-rt-accuracy");
+    let path = dir.join("w.toml");
+    std::fs::write(&path, format!("{ONE_STOREY}[analysis]\naccuracy = 1e-6\n")).unwrap();
+    let (code, _, err) = seismic(&["run", s(&path), "--out", s(&dir.join("o"))]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("step error: the estimated error") && !err.contains("ill-conditioned"), "{err}");
+}
+
+#[test]
+fn red_team_a_closed_or_full_stdout_loses_only_the_printed_copy() {
+    let (dir, path) = setup("rt-stdout", QUAKE, "");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_seismic"))
+        .args(["run", s(&path), "--out", s(&dir.join("o"))])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away, as `| head -0` would
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+    assert!(dir.join("o/summary.json").exists());
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_seismic"))
+        .args(["run", s(&path), "--out", s(&dir.join("o2"))])
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot print to stdout"));
+    assert!(dir.join("o2/summary.json").exists());
+}
+
+#[test]
+fn red_team_limits_on_work_that_the_budget_did_not_see() {
+    let cases: Vec<(&str, String, Vec<&str>)> = vec![
+        (
+            "iterations",
+            "[analysis]\nmax_iterations = 1000000000\n".into(),
+            vec!["max_iterations = 1000000000 is above the limit of 1000"],
+        ),
+        ("tolerance", "[analysis]\nnewton_tolerance = 1e-300\n".into(), vec!["newton_tolerance = 1e-300 must lie in"]),
+        ("ga", "[design]\npopulation = 10000\nmax_generations = 100000\n".into(), vec!["population × max_generations"]),
+        (
+            "frf",
+            format!(
+                "[design]\nfrf_points = 100000\nfamily_multipliers = [{}]\n",
+                (1..=100).map(|i| format!("{i}.0")).collect::<Vec<_>>().join(",")
+            ),
+            vec!["frf_points × curves"],
+        ),
+        ("refinement", "[analysis]\nmax_steps = 2e5\n".into(), vec!["max_steps"]),
+    ];
+    for (label, extra, expected) in cases {
+        let (dir, path) = setup(&format!("rt-{label}"), "[[records]]\nfile = \"elcentro\"\n", &extra);
+        let (code, err) = seismic_within(&["run", s(&path), "--out", s(&dir.join("o"))], Duration::from_secs(60));
+        assert_clean_failure(code, &err, &expected);
+    }
+    let floors = vec!["3.0"; 300].join(", ");
+    let dir = common::scratch("fc-rt-floors");
+    let path = dir.join("big.toml");
+    std::fs::write(&path, format!("name = \"big\"\n[building]\nfloor_masses_kg = [{floors}]\nstorey_stiffness_n_per_m = [{floors}]\ndamping_ratios = [{}]\n[[records]]\nfile = \"kobe\"\n", vec!["0.02"; 300].join(", "))).unwrap();
+    let (code, err) = seismic_within(&["run", s(&path), "--out", s(&dir.join("o"))], Duration::from_secs(60));
+    assert_clean_failure(code, &err, &["300 floors, above the limit of 50"]);
+}
+
+#[test]
+fn red_team_the_folder_keeps_its_bookkeeping_and_inputs_safe() {
+    // A link planted at the journal's name is removed, not followed.
+    let sweep = "[[records]]\nfile = \"quake.txt\"\n[sweep]\nmu1 = [0.12]\ndesigns = [\"fixed-points\"]\n";
+    let (dir, path) = setup("rt-journal", sweep, "");
+    let out = dir.join("o");
+    std::fs::create_dir_all(&out).unwrap();
+    let victim = dir.join("victim.txt");
+    std::fs::write(&victim, "precious").unwrap();
+    std::os::unix::fs::symlink(&victim, out.join(".sweep_journal.csv")).unwrap();
+    let (code, _, err) = seismic(&["sweep", s(&path), "--out", s(&out)]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
+    // One to an input is refused before any work.
+    std::os::unix::fs::symlink(dir.join("quake.txt"), out.join(".sweep_journal.csv")).unwrap();
+    let (code, _, err) = seismic(&["sweep", s(&path), "--out", s(&out)]);
+    assert_clean_failure(code, &err, &[".sweep_journal.csv", "is read by this run"]);
+    assert_eq!(std::fs::read_to_string(dir.join("quake.txt")).unwrap(), RECORD);
+    // A scenario under a bookkeeping name inside --out is an input, not a lock to remove.
+    let (dir, _) = setup("rt-lockname", QUAKE, "");
+    let odd = dir.join(".seismic.lock");
+    std::fs::write(&odd, format!("{PAPER}[[records]]\nfile = \"quake.txt\"\n")).unwrap();
+    let (code, _, err) = seismic(&["run", s(&odd), "--out", s(&dir)]);
+    assert_clean_failure(code, &err, &[".seismic.lock", "is read by this run"]);
+    assert!(odd.exists());
+    // The folders a failed run created are removed again.
+    let (dir, path) = setup("rt-parents", QUAKE, "");
+    std::fs::write(dir.join("quake.txt"), "% Acc. in cm/sec^2 and dt=0.005 sec.\n0\n0\n0\n").unwrap();
+    let (code, _, err) = seismic(&["run", s(&path), "--out", s(&dir.join("pp/q/r"))]);
+    assert_clean_failure(code, &err, &["every sample is zero"]);
+    assert!(!dir.join("pp").exists());
+    // A record suite's folder is no output folder.
+    let (dir, path) = setup("rt-suite", "[[records]]\nfiles = \"recs\"\n", "");
+    std::fs::create_dir_all(dir.join("recs")).unwrap();
+    std::fs::write(dir.join("recs/a.txt"), RECORD).unwrap();
+    let (code, _, err) = seismic(&["run", s(&path), "--out", s(&dir.join("recs"))]);
+    assert_clean_failure(code, &err, &["recs", "record suite"]);
+    // A link to an input at an output's name is refused before any work.
+    let (dir, path) = setup("rt-link-input", QUAKE, "");
+    let out = dir.join("o");
+    std::fs::create_dir_all(&out).unwrap();
+    std::os::unix::fs::symlink(&path, out.join("summary.json")).unwrap();
+    let (code, stdout, err) = seismic(&["run", s(&path), "--out", s(&out)]);
+    assert_clean_failure(code, &err, &["summary.json", "is read by this run"]);
+    assert!(stdout.is_empty(), "{stdout}");
+}
+
+#[test]
+fn red_team_shards_run_with_record_merge_with_it() {
+    let sweep = "[[records]]\nfile = \"kobe\"\n[sweep]\nmu1 = [0.12, 0.24]\ndesigns = [\"fixed-points\"]\n";
+    let (dir, path) = setup("rt-merge-record", sweep, "");
+    let extra = s(&dir.join("quake.txt")).to_string();
+    for k in 1..=2 {
+        let (code, _, err) = seismic(&[
+            "sweep",
+            s(&path),
+            "--shard",
+            &format!("{k}/2"),
+            "--out",
+            s(&dir.join(format!("s{k}"))),
+            "--record",
+            &extra,
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (code, _, err) =
+        seismic(&["merge", s(&path), "--out", s(&dir.join("m")), s(&dir.join("s1")), s(&dir.join("s2"))]);
+    assert_clean_failure(code, &err, &["another sweep", "--record files the shards were run with"]);
+    let (code, _, err) = seismic(&[
+        "merge",
+        s(&path),
+        "--out",
+        s(&dir.join("m")),
+        s(&dir.join("s1")),
+        s(&dir.join("s2")),
+        "--record",
+        &extra,
+    ]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn red_team_messages_name_the_key_in_one_line() {
+    let manual = |body: &str| {
+        format!("name = \"a\"\n[[absorbers]]\nkind = \"spring-mass\"\nfloor = 2\nmode = 2\n{body}\n[[records]]\nfile = \"kobe\"\n")
+    };
+    let cases = [
+        (manual("mass_kg = 1e300"), vec!["mass_kg = 1e300 is above 10 times"]),
+        (
+            manual("mass_kg = 0.5\ntuning = \"manual\"\nstiffness_n_per_m = 700.0\ndamping_ns_per_m = 1e300"),
+            vec!["damping_ns_per_m = 1e300 gives a damping ratio"],
+        ),
+        (
+            "name = \"b\"\n[building]\nfloor_masses_kg = [1e300, 1e300]\n[[records]]\nfile = \"kobe\"\n".to_string(),
+            vec!["[building]", "floor mass 1 = 1e300 kg is out of range"],
+        ),
+        ("name = \"c\"\n[[records]]\nfile = \"kobe\"\nscale = 1e200\n".to_string(), vec!["kobe", "above 1000 m/s2"]),
+        (
+            "name = \"d\"\n[design]\nfrf_max_hz = 1e300\n[[records]]\nfile = \"kobe\"\n".to_string(),
+            vec!["frf_max_hz = 1e300 is above"],
+        ),
+    ];
+    for (i, (scenario, expected)) in cases.into_iter().enumerate() {
+        let dir = common::scratch(&format!("fc-rt-msg{i}"));
+        let path = dir.join("m.toml");
+        std::fs::write(&path, scenario).unwrap();
+        let (code, _, err) = seismic(&["run", s(&path), "--out", s(&dir.join("o"))]);
+        assert_clean_failure(code, &err, &expected);
+    }
+    // `dt = 10 ms` is 0.01 s.
+    let g = seismic::record::parse_record("% cm/s2, dt = 10 ms\n0\n1\n0\n", "r.txt", &Default::default()).unwrap();
+    assert_eq!(g.dt_s(), 0.01);
+    // A path with a line break still gives one line.
+    let dir = common::scratch("fc-rt-newline");
+    let odd = dir.join("two\nlines.toml");
+    let (code, _, err) = seismic(&["run", s(&odd), "--out", s(&dir.join("o"))]);
+    assert_clean_failure(code, &err, &["two\\nlines.toml", "cannot read"]);
+}

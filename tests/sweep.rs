@@ -73,15 +73,17 @@ fn the_thread_count_does_not_change_the_table() {
 fn merged_shards_equal_the_unsharded_table() {
     let s = small();
     let whole = run_in_pool(2, &s, None);
-    let shards: Vec<Vec<SweepRow>> = (1..=3).map(|k| run_in_pool(2, &s, Some(Shard { index: k, count: 3 }))).collect();
-    assert!(shards.iter().all(|t| !t.is_empty()));
+    let shards: Vec<(String, Vec<SweepRow>)> =
+        (1..=3).map(|k| (format!("s{k}"), run_in_pool(2, &s, Some(Shard { index: k, count: 3 })))).collect();
+    assert!(shards.iter().all(|t| !t.1.is_empty()));
     let merged = sweep::merge(&s, shards.clone()).unwrap();
     assert_eq!(merged, whole);
     assert_eq!(seismic::output::sweep_table_csv(&merged).unwrap(), seismic::output::sweep_table_csv(&whole).unwrap());
     // A missing shard or a repeated one is refused.
     assert!(sweep::merge(&s, shards[..2].to_vec()).unwrap_err().to_string().contains("missing points"));
     let twice = vec![shards[0].clone(), shards[0].clone(), shards[1].clone(), shards[2].clone()];
-    assert!(sweep::merge(&s, twice).unwrap_err().to_string().contains("two shards"));
+    let err = sweep::merge(&s, twice).unwrap_err().to_string();
+    assert!(err.contains("appears in two shards: s1 and s1"), "{err}");
 }
 
 #[test]

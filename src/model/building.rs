@@ -27,6 +27,11 @@ pub struct Modes {
     pub shapes: DMatrix<f64>,
 }
 
+/// Largest floor mass accepted, kg (a million tonnes: beyond any building floor).
+pub const MAX_FLOOR_MASS_KG: f64 = 1e9;
+/// Largest storey stiffness accepted, N/m.
+pub const MAX_STOREY_STIFFNESS_N_PER_M: f64 = 1e14;
+
 impl Building {
     /// A building from floor masses (kg), storey stiffnesses (N/m) and modal damping ratios (-),
     /// one of each per storey; every value is checked.
@@ -37,8 +42,10 @@ impl Building {
         }
         check_lengths("storey stiffnesses", storey_stiffness_n_per_m.len(), n)?;
         check_lengths("damping ratios", damping_ratios.len(), n)?;
-        check_all(&masses_kg, "floor mass", "kg", |m| m > 0.0)?;
-        check_all(&storey_stiffness_n_per_m, "storey stiffness", "N/m", |k| k > 0.0)?;
+        check_all(&masses_kg, "floor mass", "kg", |m| m > 0.0 && m <= MAX_FLOOR_MASS_KG)?;
+        check_all(&storey_stiffness_n_per_m, "storey stiffness", "N/m", |k| {
+            k > 0.0 && k <= MAX_STOREY_STIFFNESS_N_PER_M
+        })?;
         check_all(&damping_ratios, "damping ratio", "", |z| (0.0..1.0).contains(&z))?;
         Ok(Self { masses_kg, storey_stiffness_n_per_m, damping_ratios })
     }
@@ -152,6 +159,8 @@ fn check_lengths(what: &str, got: usize, floors: usize) -> Result<()> {
 fn check_all(values: &[f64], what: &str, unit: &str, ok: impl Fn(f64) -> bool) -> Result<()> {
     match values.iter().position(|&v| !(v.is_finite() && ok(v))) {
         None => Ok(()),
-        Some(i) => Err(Error::Model(format!("{what} {} = {} {unit} is out of range", i + 1, values[i]))),
+        Some(i) => {
+            Err(Error::Model(format!("{what} {} = {} {unit} is out of range", i + 1, crate::numbers::show(values[i]))))
+        }
     }
 }

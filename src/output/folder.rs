@@ -42,7 +42,8 @@ pub struct OutputDir {
     dir: PathBuf,
     inputs: Vec<PathBuf>,
     lock: Option<File>,
-    created: bool,
+    /// The folders this run created, deepest last: removed again (when empty) on failure.
+    created: Vec<PathBuf>,
     committed: bool,
 }
 
@@ -54,19 +55,22 @@ impl OutputDir {
         if dir.as_os_str().is_empty() {
             return Err(out_error(dir, "--out is empty"));
         }
-        let created = !dir.exists();
         if let Ok(meta) = std::fs::metadata(dir) {
             if !meta.is_dir() {
                 return Err(out_error(dir, "--out names a file, not a folder"));
             }
         }
-        std::fs::create_dir_all(dir).map_err(|e| out_error(dir, format!("cannot create the output folder: {e}")))?;
+        let mut created: Vec<PathBuf> =
+            dir.ancestors().take_while(|a| !a.as_os_str().is_empty() && !a.exists()).map(Path::to_path_buf).collect();
+        created.reverse();
+        if let Err(e) = std::fs::create_dir_all(dir) {
+            remove_created(&created);
+            return Err(out_error(dir, format!("cannot create the output folder: {e}")));
+        }
         let lock = match take_lock(dir) {
             Ok(l) => l,
             Err(e) => {
-                if created {
-                    let _ = std::fs::remove_dir(dir);
-                }
+                remove_created(&created);
                 return Err(e);
             }
         };
@@ -197,9 +201,16 @@ impl Drop for OutputDir {
         // after locking it and tries again (see `take_lock`).
         let _ = std::fs::remove_file(self.dir.join(LOCK_FILE));
         drop(self.lock.take());
-        if self.created && !self.committed {
-            let _ = std::fs::remove_dir(&self.dir);
+        if !self.committed {
+            remove_created(&self.created);
         }
+    }
+}
+
+/// Removes the folders of `created` (shallowest first) that are empty, deepest first.
+fn remove_created(created: &[PathBuf]) {
+    for d in created.iter().rev() {
+        let _ = std::fs::remove_dir(d);
     }
 }
 
@@ -207,6 +218,11 @@ impl Drop for OutputDir {
 /// path (a run that finished in between may have unlinked it).
 fn take_lock(dir: &Path) -> Result<File> {
     let path = dir.join(LOCK_FILE);
+    if std::fs::symlink_metadata(&path).is_ok_and(|m| !m.file_type().is_file()) {
+        // Only a regular file is a lock: a planted link is removed, never followed.
+        std::fs::remove_file(&path)
+            .map_err(|e| out_error(&path, format!("cannot remove a non-file at the lock's name: {e}")))?;
+    }
     for _ in 0..100 {
         let file = OpenOptions::new()
             .read(true)

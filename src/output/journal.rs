@@ -29,8 +29,19 @@ impl Journal {
     pub fn open(dir: &Path, fingerprint: &str) -> Result<(Self, Vec<SweepRow>)> {
         let path = dir.join(JOURNAL_FILE);
         let header = format!("# seismic sweep journal {fingerprint}\n");
-        let done = std::fs::read(&path).map(|bytes| rows_of(&bytes, &header)).unwrap_or_default();
-        let mut file = File::create(&path).map_err(|e| fail(&path, e))?;
+        // Only a regular file is a journal; whatever else sits at its name (a planted link) is
+        // removed, never followed, and the new journal is created exclusively.
+        let regular = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file());
+        let done = if regular {
+            std::fs::read(&path).map(|bytes| rows_of(&bytes, &header)).unwrap_or_default()
+        } else {
+            Vec::new()
+        };
+        if std::fs::symlink_metadata(&path).is_ok() {
+            std::fs::remove_file(&path).map_err(|e| fail(&path, e))?;
+        }
+        let mut file =
+            std::fs::OpenOptions::new().write(true).create_new(true).open(&path).map_err(|e| fail(&path, e))?;
         file.write_all(header.as_bytes()).map_err(|e| fail(&path, e))?;
         let journal = Self { path, file: Mutex::new(file) };
         journal.append(&done)?;

@@ -75,13 +75,30 @@ pub fn may_be_written(name: &str, scenario: &crate::scenario::Scenario) -> bool 
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let ext = path.extension().map(|s| s.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
     let output_kind = ["csv", "json", "svg", "md", "html", "png"].contains(&ext.as_str());
-    (output_kind && crate::scenario::is_reserved_record_name(&stem))
+    let bookkeeping = name == folder::LOCK_FILE || name == journal::JOURNAL_FILE || name.starts_with(".seismic-");
+    bookkeeping
+        || (output_kind && crate::scenario::is_reserved_record_name(&stem))
         || scenario.records.iter().any(|r| name == format!("{}.csv", r.name))
 }
 
 /// Refuses, before any work, an output folder `dir` in which an output of `scenario` could
 /// replace one of `inputs` (the files the run reads).
 pub fn check_inputs(dir: &Path, scenario: &crate::scenario::Scenario, inputs: &[PathBuf]) -> Result<()> {
+    let refuse = |path: &Path, message: String| Err(crate::error::Error::Output { path: path.to_path_buf(), message });
+    for folder in &scenario.record_folders {
+        if folder::same_file(folder, dir) {
+            return refuse(dir, "is the folder of a files = ... record suite: outputs there would be read as records next time; give another --out".into());
+        }
+    }
+    // A link (or hard link) to an input under a name an output takes.
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if may_be_written(&name, scenario) && inputs.iter().any(|i| folder::same_file(i, &entry.path())) {
+                return refuse(&entry.path(), "is read by this run (directly or through a link), and an output of that name would replace it: give another --out".into());
+            }
+        }
+    }
     for input in inputs {
         let (Some(parent), Some(name)) = (input.parent(), input.file_name()) else { continue };
         let parent = if parent.as_os_str().is_empty() { Path::new(".") } else { parent };

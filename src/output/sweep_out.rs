@@ -61,7 +61,7 @@ pub fn read_shard(dir: &Path, fingerprint: &str) -> Result<Vec<SweepRow>> {
         serde_json::from_str(&summary).map_err(|e| fail(format!("sweep.json is not valid JSON: {e}")))?;
     if summary.get("fingerprint").and_then(|f| f.as_str()) != Some(fingerprint) {
         return Err(fail(
-            "was written by another sweep (another scenario, changed records or another version of seismic): its fingerprint differs; rerun that shard".into(),
+            "was written by another sweep (another scenario, changed records or another build of seismic): its fingerprint differs; merge with the scenario and --record files the shards were run with, or rerun that shard".into(),
         ));
     }
     let rows = read_sweep_table(&dir.join("j1_table.csv"))?;

@@ -2,61 +2,101 @@
 //! comment), samples in whitespace-, comma- or semicolon-separated columns, with or without a
 //! time column.
 
-use super::units::{in_text, Stated};
-use super::{parse_number, AccelerationUnits, Raw, ReadOptions, RecordFormat};
+use super::units::{in_text, mentions, Stated};
+use super::{parse_number, AccelerationUnits, Raw, ReadOptions, RecordFormat, MAX_SAMPLES};
 
 /// Reads a column file as `format` says (`Auto`: a time column where a header names one).
 pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> Result<Raw, String> {
-    let mut units: Option<AccelerationUnits> = None;
     let mut dt_s = None;
     let mut header: Option<Vec<String>> = None;
     let mut comment_names: Option<Vec<String>> = None;
     let mut text_lines = Vec::new();
-    // Commas and semicolons separate columns only under a header line that uses them; anywhere
-    // else they would silently split decimal-comma numbers.
-    let mut comma_separated = false;
-    let mut rows: Vec<(usize, Vec<f64>)> = Vec::new();
+    // Commas and semicolons separate columns only under a header line that uses them (the one
+    // it uses: a comma under a semicolon header is a decimal comma); anywhere else they would
+    // silently split decimal-comma numbers.
+    let mut separator: Option<char> = None;
+    let mut stated: Vec<(usize, AccelerationUnits)> = Vec::new();
+    // Every sample of every row in one buffer, and per row its line, start and length: 8 bytes
+    // a value, so a record at the size limit fits in memory.
+    let mut flat: Vec<f64> = Vec::new();
+    let mut rows: Vec<(usize, usize, usize)> = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let trimmed = line.trim();
         if trimmed.is_empty() {
             continue;
         }
         if let Some(comment) = trimmed.strip_prefix('%').or_else(|| trimmed.strip_prefix('#')) {
-            units = units.or(stated_units(comment, i + 1)?);
-            dt_s = dt_s.or_else(|| dt_in_text(comment));
+            stated.extend(stated_units(comment, i + 1)?.into_iter().map(|u| (i + 1, u)));
+            if dt_s.is_none() {
+                dt_s = dt_in_text(comment);
+                if dt_s.is_some_and(f64::is_nan) {
+                    return Err(format!("line {}: the sample step is written as a fraction: write dt = 0.01 s", i + 1));
+                }
+            }
             if rows.is_empty() && names_time(comment) {
                 comment_names = Some(names(comment));
             }
             continue;
         }
-        let fields: Vec<&str> =
-            trimmed.split(|c: char| c == ',' || c == ';' || c.is_whitespace()).filter(|s| !s.is_empty()).collect();
+        let fields: Vec<&str> = match separator {
+            Some(sep) => trimmed.split(sep).map(str::trim).filter(|s| !s.is_empty()).collect(),
+            None => {
+                trimmed.split(|c: char| c == ',' || c == ';' || c.is_whitespace()).filter(|s| !s.is_empty()).collect()
+            }
+        };
         let starts_numeric = fields.first().is_some_and(|f| f.parse::<f64>().is_ok());
+        if fields.first().is_some_and(|f| is_decimal_comma(f)) {
+            return Err(format!(
+                "line {}: {trimmed:?} holds a comma: decimal commas are not read (write 0.5, not 0,5)",
+                i + 1
+            ));
+        }
         if !starts_numeric && rows.is_empty() {
             text_lines.push((i + 1, trimmed));
             if header.is_none() {
-                units = units.or(stated_units(trimmed, i + 1)?);
-                comma_separated = trimmed.contains([',', ';']);
-                header = Some(trimmed.split([',', ';']).map(|s| s.trim().to_ascii_lowercase()).collect());
+                stated.extend(stated_units(trimmed, i + 1)?.into_iter().map(|u| (i + 1, u)));
+                separator = if trimmed.contains(';') {
+                    Some(';')
+                } else if trimmed.contains(',') {
+                    Some(',')
+                } else {
+                    None
+                };
+                header = Some(match separator {
+                    Some(sep) => trimmed.split(sep).map(|s| s.trim().to_ascii_lowercase()).collect(),
+                    None => names(trimmed),
+                });
             }
             continue;
         }
         if text_lines.len() > 1 {
             return Err(unsupported(&text_lines));
         }
-        if !comma_separated && trimmed.contains([',', ';']) {
+        let stray = match separator {
+            Some(';') => trimmed.contains(','),
+            Some(_) => trimmed.contains(';'),
+            None => trimmed.contains([',', ';']),
+        };
+        if stray {
             return Err(format!(
                 "line {}: {trimmed:?} holds a comma: decimal commas are not read (write 0.5, not 0,5), and comma-separated columns need a header line naming them",
                 i + 1
             ));
         }
-        let values = fields
-            .iter()
-            .map(|f| parse_number(f))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| format!("line {}: {e}", i + 1))?;
-        rows.push((i + 1, values));
+        if rows.len() >= MAX_SAMPLES {
+            return Err(format!("line {}: more than the {MAX_SAMPLES}-sample limit of a record", i + 1));
+        }
+        let start = flat.len();
+        for f in &fields {
+            flat.push(parse_number(f).map_err(|e| format!("line {}: {e}", i + 1))?);
+        }
+        rows.push((i + 1, start, fields.len()));
     }
+    // Where the file states its units two ways the scenario's `units` decides.
+    let units = match (units_of(&stated), options.units) {
+        (Err(_), Some(given)) => Some(given),
+        (result, _) => result?,
+    };
     if text_lines.len() > 1 && rows.is_empty() {
         return Err(unsupported(&text_lines));
     }
@@ -66,7 +106,7 @@ pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> 
         RecordFormat::Columns => false,
         _ => {
             let named = header_names_time || comment_names.is_some();
-            if !named && header.is_none() && looks_like_time(&rows) {
+            if !named && header.is_none() && looks_like_time(&flat, &rows) {
                 return Err(
                     "the first column rises evenly like a time column, but no header says so: give format = \"time-value\" (time, then acceleration) or format = \"columns\" (every column a series)"
                         .into(),
@@ -81,7 +121,8 @@ pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> 
     }
     let mut values = Vec::with_capacity(rows.len());
     let mut times = Vec::new();
-    for (line, row) in &rows {
+    for &(line, start, len) in &rows {
+        let row = &flat[start..start + len];
         let v = row
             .get(column - 1)
             .ok_or_else(|| format!("line {line}: no column {column} (the line has {})", row.len()))?;
@@ -90,6 +131,7 @@ pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> 
             times.push(row[0]);
         }
     }
+    drop(flat);
     if values.is_empty() {
         return Err("no samples in the file".into());
     }
@@ -101,15 +143,26 @@ pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> 
     Ok(Raw { units, dt_s, component, ..Raw::plain(format_name, values) })
 }
 
-/// Units stated on line `line`; units the reader does not know are an error.
-fn stated_units(text: &str, line: usize) -> Result<Option<AccelerationUnits>, String> {
-    match in_text(text) {
-        Stated::Units(u) => Ok(Some(u)),
-        Stated::Unknown(token) => {
-            Err(format!("line {line}: units {token:?} not understood (expected g, gal, cm/s2 or m/s2)"))
-        }
-        Stated::Nothing => Ok(None),
+/// The one unit the file's comments and header state; two different ones are an error (a
+/// comment may quote a peak in other units: the reader cannot tell which the samples are in).
+fn units_of(stated: &[(usize, AccelerationUnits)]) -> Result<Option<AccelerationUnits>, String> {
+    let Some(&(first_line, first)) = stated.first() else { return Ok(None) };
+    match stated.iter().find(|(_, u)| *u != first) {
+        Some((line, other)) => Err(format!(
+            "the file states its units two ways ({} on line {first_line}, {} on line {line}): give units = \"g\" | \"m/s2\" | \"cm/s2\"",
+            first.name(),
+            other.name()
+        )),
+        None => Ok(Some(first)),
     }
+}
+
+/// Every unit stated on line `line`; units the reader does not know are an error.
+fn stated_units(text: &str, line: usize) -> Result<Vec<AccelerationUnits>, String> {
+    if let Stated::Unknown(token) = in_text(text) {
+        return Err(format!("line {line}: units {token:?} not understood (expected g, gal, cm/s2 or m/s2)"));
+    }
+    Ok(mentions(text))
 }
 
 /// Column names of a header line.
@@ -134,6 +187,15 @@ fn names(text: &str) -> Vec<String> {
     out
 }
 
+/// True for `2,9876` or `-0,5`: a number written with a decimal comma.
+fn is_decimal_comma(field: &str) -> bool {
+    let Some((whole, frac)) = field.trim_start_matches(['-', '+']).split_once(',') else { return false };
+    !whole.is_empty()
+        && !frac.is_empty()
+        && whole.bytes().all(|b| b.is_ascii_digit())
+        && frac.bytes().all(|b| b.is_ascii_digit())
+}
+
 /// True when a comment reads as column names starting with time: `# time (s)  acc (g)`.
 fn names_time(comment: &str) -> bool {
     let n = names(comment);
@@ -151,11 +213,11 @@ fn is_time_name(name: &str) -> bool {
 }
 
 /// True when the rows have two or more columns and the first rises by an even step.
-fn looks_like_time(rows: &[(usize, Vec<f64>)]) -> bool {
-    if rows.len() < 3 || rows.iter().any(|(_, r)| r.len() < 2) {
+fn looks_like_time(flat: &[f64], rows: &[(usize, usize, usize)]) -> bool {
+    if rows.len() < 3 || rows.iter().any(|r| r.2 < 2) {
         return false;
     }
-    let times: Vec<f64> = rows.iter().map(|(_, r)| r[0]).collect();
+    let times: Vec<f64> = rows.iter().map(|r| flat[r.1]).collect();
     uniform_step(&times).is_ok()
 }
 
@@ -191,7 +253,16 @@ fn dt_in_text(line: &str) -> Option<f64> {
         let end = rest
             .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-' || c == '+'))
             .unwrap_or(rest.len());
-        rest[..end].trim_end_matches('.').parse().ok()
+        let value: f64 = rest[..end].trim_end_matches('.').parse().ok()?;
+        let after = rest[end..].trim_start();
+        if after.starts_with('/') {
+            return Some(f64::NAN); // a fraction such as 1/100: refused below
+        }
+        if after.starts_with("ms") || after.starts_with("msec") {
+            Some(value / 1000.0)
+        } else {
+            Some(value)
+        }
     })
 }
 

@@ -67,6 +67,39 @@ pub fn in_text(line: &str) -> Stated {
     Stated::Nothing
 }
 
+/// Every unit a line of free text mentions (each at most once): what [`in_text`] finds, every
+/// bracketed or slashed unit, `gal`, and `in g` / `of g` / `(g)`. A line that names two
+/// different units cannot tell which the samples are in.
+pub fn mentions(line: &str) -> Vec<AccelerationUnits> {
+    let mut found = Vec::new();
+    let mut add = |u: AccelerationUnits| {
+        if !found.contains(&u) {
+            found.push(u);
+        }
+    };
+    if let Stated::Units(u) = in_text(line) {
+        add(u);
+    }
+    let lower = line.to_ascii_lowercase();
+    for inner in lower.split(['(', '[']).skip(1).filter_map(|s| s.split([')', ']']).next()) {
+        if let Some(u) = parse_token(inner) {
+            add(u);
+        }
+    }
+    let words: Vec<&str> =
+        lower.split(|c: char| c.is_whitespace() || c == ',' || c == ';').filter(|w| !w.is_empty()).collect();
+    for (i, w) in words.iter().enumerate() {
+        let slashed = w.contains('/') || *w == "gal" || *w == "gals";
+        let after_in = i > 0 && matches!(words[i - 1], "in" | "of") && parse_token(w).is_some();
+        if slashed || after_in {
+            if let Some(u) = parse_token(w) {
+                add(u);
+            }
+        }
+    }
+    found
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -95,5 +128,10 @@ mod tests {
         assert_eq!(in_text("unitsofgal"), Stated::Nothing);
         assert_eq!(in_text("IN UNITS OF FURLONGS"), Stated::Unknown("FURLONGS".into()));
         assert_eq!(in_text("ACCELERATION TIME SERIES"), Stated::Nothing);
+        assert_eq!(mentions("% PGA = 0.10 g (0.98 m/s2); acceleration in g"), vec![MetresPerSecond2, G]);
+        assert_eq!(
+            mentions("%component (JMA Station - E-W). Acc. in cm/sec^2 and dt=0.005 sec."),
+            vec![CentimetresPerSecond2]
+        );
     }
 }
