@@ -51,6 +51,54 @@ pub struct RunReport {
     pub records: Vec<RecordResult>,
     /// Recordings given as components (`components = [...]`): J1 per component and the worse.
     pub recordings: Vec<Recording>,
+    /// Generated records with several realisations: their members.
+    pub ensembles: Vec<Ensemble>,
+}
+
+/// The realisations of one generated record (`realisations = N`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ensemble {
+    /// Its name.
+    pub name: String,
+    /// Indices into [`RunReport::records`].
+    pub members: Vec<usize>,
+}
+
+/// Mean, sample standard deviation and 84th percentile (linear between order statistics, at
+/// 0.84 (n − 1)) of a set of values.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Statistics {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation (n − 1; 0 for one value).
+    pub std: f64,
+    /// 84th percentile.
+    pub p84: f64,
+}
+
+/// The [`Statistics`] of `values` (at least one).
+pub fn statistics(values: &[f64]) -> Statistics {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let var = if values.len() > 1 { values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let at = 0.84 * (n - 1.0);
+    let (lo, frac) = (at.floor() as usize, at - at.floor());
+    let p84 = sorted[lo] + frac * (sorted[(lo + 1).min(sorted.len() - 1)] - sorted[lo]);
+    Statistics { mean, std: var.sqrt(), p84 }
+}
+
+fn ensembles(specs: &[RecordSpec]) -> Vec<Ensemble> {
+    let mut out: Vec<Ensemble> = Vec::new();
+    for (i, spec) in specs.iter().enumerate() {
+        let Some(name) = &spec.realisation_of else { continue };
+        match out.iter_mut().find(|e| &e.name == name) {
+            Some(e) => e.members.push(i),
+            None => out.push(Ensemble { name: name.clone(), members: vec![i] }),
+        }
+    }
+    out
 }
 
 /// A recording of several components, each run as its own record.
@@ -179,6 +227,7 @@ fn run_inner(
         absorbers,
         analysis: a.clone(),
         recordings: recordings(&scenario.records, &results),
+        ensembles: ensembles(&scenario.records),
         records: results,
     })
 }
@@ -418,6 +467,7 @@ fn load_record(spec: &RecordSpec) -> Result<GroundMotion> {
                 .map_err(|message| Error::Record { source_name: shown.clone(), message })?;
             parse_record(&text, &shown, &spec.options)?
         }
+        RecordSource::Generated(g, k) => g.realisation(&spec.name, *k)?,
     };
     Ok(ground.scaled(spec.scale))
 }
@@ -427,6 +477,7 @@ pub fn source_label(spec: &RecordSpec) -> String {
     match &spec.source {
         RecordSource::BuiltIn(b) => format!("built-in {} ({})", b.name, b.description),
         RecordSource::File(p) => p.display().to_string(),
+        RecordSource::Generated(g, k) => format!("generated {:?}, seed {}, realisation {}", g.shape, g.seed, k + 1),
     }
 }
 

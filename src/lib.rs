@@ -47,3 +47,4 @@ pub mod validate;
 
 pub use error::{Error, Result};
 pub mod frf;
+pub mod generate;

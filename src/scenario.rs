@@ -382,6 +382,128 @@ struct RawRecord {
     #[serde(default = "one")]
     scale: f64,
     scale_to: Option<RawScaleTo>,
+    generator: Option<RawGenerator>,
+    realisations: Option<usize>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGenerator {
+    kind: GeneratorKind,
+    band_hz: Option<[f64; 2]>,
+    fg_hz: Option<f64>,
+    zeta_g: Option<f64>,
+    ff_hz: Option<f64>,
+    zeta_f: Option<f64>,
+    rms_m_s2: Option<f64>,
+    s0: Option<f64>,
+    pga_g: Option<f64>,
+    duration_s: f64,
+    dt_s: f64,
+    #[serde(default)]
+    seed: u64,
+    envelope: Option<RawEnvelope>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+enum GeneratorKind {
+    WhiteNoise,
+    KanaiTajimi,
+    CloughPenzien,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEnvelope {
+    kind: EnvelopeKind,
+    rise_s: Option<f64>,
+    hold_s: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+enum EnvelopeKind {
+    None,
+    Trapezoid,
+    SaragoniHart,
+}
+
+/// Most realisations of one generated record.
+pub const MAX_REALISATIONS: usize = 1_000;
+
+fn generator(g: &RawGenerator) -> std::result::Result<crate::generate::Generator, String> {
+    use crate::generate::{Envelope, Generator, Intensity, Shape};
+    positive("generator.duration_s", g.duration_s)?;
+    positive("generator.dt_s", g.dt_s)?;
+    let samples = g.duration_s / g.dt_s;
+    if !(samples >= 16.0 && samples <= crate::record::MAX_SAMPLES as f64) {
+        return Err(format!(
+            "generator: duration_s / dt_s = {} samples: give 16 to {}",
+            crate::numbers::show(samples.round()),
+            crate::record::MAX_SAMPLES
+        ));
+    }
+    let nyquist = 0.5 / g.dt_s;
+    let need = |key: &str, v: Option<f64>| v.ok_or_else(|| format!("generator: kind {:?} needs {key}", g.kind));
+    let shape = match g.kind {
+        GeneratorKind::WhiteNoise => {
+            let [lo, hi] = g.band_hz.ok_or("generator: white-noise needs band_hz = [low, high]")?;
+            if !(lo >= 0.0 && hi > lo && hi <= nyquist) {
+                return Err(format!(
+                    "generator.band_hz = [{lo}, {hi}]: give 0 <= low < high <= the {nyquist} Hz Nyquist frequency"
+                ));
+            }
+            Shape::WhiteNoise { lo_hz: lo, hi_hz: hi }
+        }
+        GeneratorKind::KanaiTajimi => {
+            Shape::KanaiTajimi { fg_hz: need("fg_hz", g.fg_hz)?, zeta_g: need("zeta_g", g.zeta_g)? }
+        }
+        GeneratorKind::CloughPenzien => Shape::CloughPenzien {
+            fg_hz: need("fg_hz", g.fg_hz)?,
+            zeta_g: need("zeta_g", g.zeta_g)?,
+            ff_hz: need("ff_hz", g.ff_hz)?,
+            zeta_f: need("zeta_f", g.zeta_f)?,
+        },
+    };
+    for (key, v) in [("fg_hz", g.fg_hz), ("zeta_g", g.zeta_g), ("ff_hz", g.ff_hz), ("zeta_f", g.zeta_f)] {
+        if let Some(v) = v {
+            positive(&format!("generator.{key}"), v)?;
+        }
+    }
+    let intensity = match (g.rms_m_s2, g.s0, g.pga_g) {
+        (Some(r), None, None) => {
+            positive("generator.rms_m_s2", r)?;
+            Intensity::Rms(r)
+        }
+        (None, Some(s0), None) => {
+            positive("generator.s0", s0)?;
+            Intensity::S0(s0)
+        }
+        (None, None, Some(p)) => {
+            positive("generator.pga_g", p)?;
+            Intensity::PgaG(p)
+        }
+        _ => return Err("generator: give one of rms_m_s2, s0 or pga_g".into()),
+    };
+    let envelope = match &g.envelope {
+        None => Envelope::None,
+        Some(e) => match e.kind {
+            EnvelopeKind::None => Envelope::None,
+            EnvelopeKind::SaragoniHart => Envelope::SaragoniHart,
+            EnvelopeKind::Trapezoid => {
+                let (rise, hold) = (e.rise_s.unwrap_or(0.1 * g.duration_s), e.hold_s.unwrap_or(0.5 * g.duration_s));
+                if !(rise > 0.0 && hold >= 0.0 && rise + hold < g.duration_s) {
+                    return Err(format!(
+                        "generator.envelope: rise_s + hold_s = {} must be below duration_s",
+                        rise + hold
+                    ));
+                }
+                Envelope::Trapezoid { rise_s: rise, hold_s: hold }
+            }
+        },
+    };
+    Ok(Generator { shape, intensity, envelope, duration_s: g.duration_s, dt_s: g.dt_s, seed: g.seed })
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -523,6 +645,8 @@ pub struct AbsorberSpec {
 /// Where a record comes from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RecordSource {
+    /// Generated: the generator and the realisation (from 0).
+    Generated(crate::generate::Generator, u64),
     /// A record built into the binary.
     BuiltIn(&'static crate::record::BuiltIn),
     /// A file, resolved against the scenario's folder.
@@ -536,6 +660,8 @@ pub struct RecordSpec {
     pub name: String,
     /// The recording it is a component of, and the component (`components = [...]`).
     pub component_of: Option<(String, String)>,
+    /// The generated record it is a realisation of (`realisations = N`).
+    pub realisation_of: Option<String>,
     /// Scaling to a spectral target, on top of `scale`.
     pub scale_to: Option<ScaleTo>,
     /// Where it comes from.
@@ -738,6 +864,8 @@ impl Scenario {
                 dt_s: None,
                 scale: 1.0,
                 scale_to: None,
+                generator: None,
+                realisations: None,
             };
             let spec = record(raw, Path::new(""), None, floors)
                 .map_err(|m| scenario_error(&self.path, format!("--record {text}: {m}")))?;
@@ -947,9 +1075,15 @@ fn kind_label(k: KindName) -> &'static str {
 /// matches (`files`); or the components of one recording (`components`, as file extensions
 /// or, with `columns`, as columns of one file).
 fn records_of(r: RawRecord, base: &Path, floors: usize) -> std::result::Result<Vec<RecordSpec>, String> {
+    if let Some(g) = &r.generator {
+        return generated(&r, g);
+    }
+    if r.realisations.is_some() {
+        return Err("realisations goes with generator = {...}".into());
+    }
     match (&r.file, &r.files) {
         (Some(_), Some(_)) => return Err("give file or files, not both".into()),
-        (None, None) => return Err("give file (one record) or files (a glob or a folder)".into()),
+        (None, None) => return Err("give file (one record), files (a glob or a folder) or generator".into()),
         _ => {}
     }
     if let Some(pattern) = r.files.clone() {
@@ -1006,6 +1140,42 @@ fn records_of(r: RawRecord, base: &Path, floors: usize) -> std::result::Result<V
         }
     }
     Ok(out)
+}
+
+/// The records of a generator: one, or `realisations` named `<name>.r1`, `<name>.r2`, ...
+fn generated(r: &RawRecord, g: &RawGenerator) -> std::result::Result<Vec<RecordSpec>, String> {
+    if r.file.is_some() || r.files.is_some() || r.components.is_some() || r.columns.is_some() || r.format.is_some() {
+        return Err(
+            "generator = {...} makes the record: file, files, components, columns and format do not apply".into()
+        );
+    }
+    if r.units.is_some() || r.dt_s.is_some() || r.column.is_some() || r.scale_to.is_some() {
+        return Err("generator = {...} states its own units (m/s2) and step (its dt_s); remove units, dt_s, column and scale_to".into());
+    }
+    if !(r.scale.is_finite() && r.scale > 0.0) {
+        return Err(format!("scale = {} must be positive", crate::numbers::show(r.scale)));
+    }
+    let gen = generator(g)?;
+    let name = r.name.clone().unwrap_or_else(|| "generated".into());
+    check_name("name", &name)?;
+    let count = r.realisations.unwrap_or(1);
+    if count == 0 {
+        return Err("realisations = 0 gives no record".into());
+    }
+    at_most("realisations", count, MAX_REALISATIONS)?;
+    let spec = |k: usize, name: String, of: Option<String>| RecordSpec {
+        name,
+        component_of: None,
+        realisation_of: of,
+        scale_to: None,
+        source: RecordSource::Generated(gen, k as u64),
+        options: ReadOptions::default(),
+        scale: r.scale,
+    };
+    Ok(match r.realisations {
+        None => vec![spec(0, name, None)],
+        Some(_) => (0..count).map(|k| spec(k, format!("{name}.r{}", k + 1), Some(name.clone()))).collect(),
+    })
 }
 
 /// The files a glob (`records/*.AT2`) or a folder (every regular file in it but hidden ones
@@ -1089,6 +1259,7 @@ fn record(
     Ok(RecordSpec {
         name,
         component_of,
+        realisation_of: None,
         scale_to,
         source,
         options: ReadOptions { format, column, units, dt_s: r.dt_s },

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use crate::app::{RecordResult, RunReport};
+use crate::app::{statistics, Ensemble, RecordResult, RunReport, Statistics};
 use crate::design::DesignedAbsorber;
 use crate::error::{Error, Result};
 use crate::model::{AbsorberKind, PendulumModel};
@@ -20,6 +20,18 @@ struct Summary<'a> {
     absorbers: Vec<AbsorberOut>,
     records: Vec<RecordOut<'a>>,
     recordings: Vec<RecordingOut<'a>>,
+    ensembles: Vec<EnsembleOut<'a>>,
+}
+
+#[derive(Serialize)]
+#[allow(non_snake_case)]
+struct EnsembleOut<'a> {
+    name: &'a str,
+    realisations: usize,
+    J1: Statistics,
+    peak_x2_m: Statistics,
+    peak_x2_uncontrolled_m: Statistics,
+    max_pendulum_angle_deg: Option<Statistics>,
 }
 
 #[derive(Serialize)]
@@ -118,6 +130,7 @@ pub fn summary_json(report: &RunReport) -> Result<Vec<u8>> {
                 J1: report.records[r.worse].performance.j1,
             })
             .collect(),
+        ensembles: report.ensembles.iter().map(|e| ensemble_out(report, e)).collect(),
     };
     let mut bytes = serde_json::to_vec_pretty(&summary)
         .map_err(|e| Error::Output { path: "summary.json".into(), message: e.to_string() })?;
@@ -183,5 +196,21 @@ fn record_out(r: &RecordResult) -> RecordOut<'_> {
         newton_iterations: r.stats.newton_iterations,
         retried_steps: r.stats.retried_steps,
         elapsed_s: r.elapsed_s,
+    }
+}
+
+fn ensemble_out<'a>(report: &'a RunReport, e: &'a Ensemble) -> EnsembleOut<'a> {
+    let of = |f: &dyn Fn(&RecordResult) -> f64| {
+        statistics(&e.members.iter().map(|&i| f(&report.records[i])).collect::<Vec<_>>())
+    };
+    let angles: Option<Vec<f64>> =
+        e.members.iter().map(|&i| report.records[i].controlled.max_pendulum_angle_deg()).collect();
+    EnsembleOut {
+        name: &e.name,
+        realisations: e.members.len(),
+        J1: of(&|r| r.performance.j1),
+        peak_x2_m: of(&|r| r.controlled.response_m()),
+        peak_x2_uncontrolled_m: of(&|r| r.uncontrolled.response_m()),
+        max_pendulum_angle_deg: angles.map(|a| statistics(&a)),
     }
 }

@@ -108,6 +108,19 @@ pub fn run_table(report: &RunReport) -> String {
             m.stated_peak.as_ref().map_or_else(String::new, |p| format!(", stated peak {p} (checked)"))
         );
     }
+    for e in &report.ensembles {
+        let j1: Vec<f64> = e.members.iter().map(|&i| report.records[i].performance.j1).collect();
+        let st = crate::app::statistics(&j1);
+        let _ = writeln!(
+            s,
+            "ensemble {} ({} realisations): J1 mean {:.4}, std {:.4}, 84th percentile {:.4}",
+            e.name,
+            e.members.len(),
+            st.mean,
+            st.std,
+            st.p84
+        );
+    }
     for r in &report.recordings {
         let parts: Vec<String> =
             r.components.iter().map(|(c, i)| format!("{c} {:.4}", report.records[*i].performance.j1)).collect();

@@ -1,0 +1,193 @@
+//! Random base excitation, generated instead of read (a shake-table drive, or earthquake-like
+//! filtered noise): band-limited white noise, Kanai-Tajimi and Clough-Penzien spectra, with an
+//! optional envelope. Each realisation is synthesised in the frequency domain — independent
+//! Gaussian Fourier coefficients whose variance follows the target one-sided PSD G(f), then
+//! one inverse real FFT (the realfft crate) — so the expected periodogram is the target at every
+//! frequency bin. The generator is seeded (ChaCha8, one stream per realisation): the same seed
+//! gives the same record on any thread count.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+use crate::record::{GroundMotion, RecordMeta, G_TO_M_S2};
+
+/// The spectral shape of the noise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// Flat between `lo_hz` and `hi_hz`, zero outside.
+    WhiteNoise {
+        /// Lower band edge, Hz.
+        lo_hz: f64,
+        /// Upper band edge, Hz.
+        hi_hz: f64,
+    },
+    /// Kanai-Tajimi: white bedrock noise through a ground filter of frequency `fg_hz` and damping `zeta_g`.
+    KanaiTajimi {
+        /// Ground frequency, Hz.
+        fg_hz: f64,
+        /// Ground damping ratio, -.
+        zeta_g: f64,
+    },
+    /// Clough-Penzien: Kanai-Tajimi followed by a high-pass of frequency `ff_hz` and damping `zeta_f`.
+    CloughPenzien {
+        /// Ground frequency, Hz.
+        fg_hz: f64,
+        /// Ground damping ratio, -.
+        zeta_g: f64,
+        /// High-pass frequency, Hz.
+        ff_hz: f64,
+        /// High-pass damping ratio, -.
+        zeta_f: f64,
+    },
+}
+
+/// How strong the noise is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Intensity {
+    /// The expected RMS of the (stationary) signal, m/s².
+    Rms(f64),
+    /// The two-sided PSD S0 of the bedrock white noise (Kanai-Tajimi, Clough-Penzien), m²/s³
+    /// per rad/s: G(f) = 4π S0 · shape(f).
+    S0(f64),
+    /// Each realisation scaled to this peak, g.
+    PgaG(f64),
+}
+
+/// A time envelope multiplying the stationary noise (peak 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Envelope {
+    /// None: stationary.
+    None,
+    /// Linear rise over `rise_s`, flat for `hold_s`, linear decay to zero at the end.
+    Trapezoid {
+        /// Rise time, s.
+        rise_s: f64,
+        /// Time at full strength, s.
+        hold_s: f64,
+    },
+    /// Saragoni and Hart (1974) in Boore's (2003) form, ε = 0.2, η = 0.05 over the duration.
+    SaragoniHart,
+}
+
+/// A generated record: shape, intensity, envelope, length, step and seed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Generator {
+    /// Spectral shape.
+    pub shape: Shape,
+    /// Intensity.
+    pub intensity: Intensity,
+    /// Envelope.
+    pub envelope: Envelope,
+    /// Duration, s.
+    pub duration_s: f64,
+    /// Sample step, s.
+    pub dt_s: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+impl Generator {
+    /// Samples in a realisation.
+    pub fn samples(&self) -> usize {
+        (self.duration_s / self.dt_s).round() as usize + 1
+    }
+
+    /// The shape alone at `f_hz` (1 at the flat part of white noise, at f → 0 of Kanai-Tajimi).
+    fn shape_at(&self, f_hz: f64) -> f64 {
+        let filter = |f: f64, fc: f64, z: f64| {
+            let r = f / fc;
+            (1.0 + 4.0 * z * z * r * r) / ((1.0 - r * r).powi(2) + 4.0 * z * z * r * r)
+        };
+        match self.shape {
+            Shape::WhiteNoise { lo_hz, hi_hz } => f64::from(u8::from((lo_hz..=hi_hz).contains(&f_hz))),
+            Shape::KanaiTajimi { fg_hz, zeta_g } => filter(f_hz, fg_hz, zeta_g),
+            Shape::CloughPenzien { fg_hz, zeta_g, ff_hz, zeta_f } => {
+                let r = f_hz / ff_hz;
+                let high_pass = r.powi(4) / ((1.0 - r * r).powi(2) + 4.0 * zeta_f * zeta_f * r * r);
+                filter(f_hz, fg_hz, zeta_g) * high_pass
+            }
+        }
+    }
+
+    /// The target one-sided PSD of the stationary noise at `f_hz`, (m/s²)²/Hz (for `PgaG`, of
+    /// unit S0: the realisations are rescaled afterwards).
+    pub fn psd(&self, f_hz: f64) -> f64 {
+        match self.intensity {
+            Intensity::S0(s0) => 4.0 * std::f64::consts::PI * s0 * self.shape_at(f_hz),
+            Intensity::PgaG(_) => 4.0 * std::f64::consts::PI * self.shape_at(f_hz),
+            Intensity::Rms(rms) => {
+                // Normalised so that ∫ G df over the realisable band (0 to Nyquist) is rms².
+                let nyquist = 0.5 / self.dt_s;
+                let n = 20_000;
+                let df = nyquist / n as f64;
+                let area: f64 = (0..n).map(|k| self.shape_at((k as f64 + 0.5) * df) * df).sum();
+                rms * rms * self.shape_at(f_hz) / area
+            }
+        }
+    }
+
+    /// The envelope at `t_s`.
+    fn envelope_at(&self, t_s: f64) -> f64 {
+        let d = self.duration_s;
+        match self.envelope {
+            Envelope::None => 1.0,
+            Envelope::Trapezoid { rise_s, hold_s } => {
+                if t_s < rise_s {
+                    t_s / rise_s
+                } else if t_s <= rise_s + hold_s {
+                    1.0
+                } else {
+                    ((d - t_s) / (d - rise_s - hold_s).max(f64::MIN_POSITIVE)).max(0.0)
+                }
+            }
+            Envelope::SaragoniHart => {
+                let (eps, eta): (f64, f64) = (0.2, 0.05);
+                let b = -eps * eta.ln() / (1.0 + eps * (eps.ln() - 1.0));
+                let c = b / eps;
+                let a = (std::f64::consts::E / eps).powf(b);
+                let x = t_s / d;
+                a * x.powf(b) * (-c * x).exp()
+            }
+        }
+    }
+
+    /// Realisation `k` (from 0) as a record named `name`.
+    pub fn realisation(&self, name: &str, k: u64) -> crate::error::Result<GroundMotion> {
+        let n = self.samples();
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        rng.set_stream(k);
+        let mut planner = realfft::RealFftPlanner::<f64>::new();
+        let inverse = planner.plan_fft_inverse(n);
+        let mut spectrum = inverse.make_input_vec();
+        let df = 1.0 / (n as f64 * self.dt_s);
+        let last = spectrum.len() - 1;
+        for (bin, x) in spectrum.iter_mut().enumerate() {
+            // Independent Gaussian coefficients, E|X_k|² = G(f_k) Δf / 2 (the inverse FFT is not
+            // normalised; the conjugate half doubles the power): E[x²] = Σ G Δf.
+            let (re, im): (f64, f64) = (StandardNormal.sample(&mut rng), StandardNormal.sample(&mut rng));
+            let edge = bin == 0 || (bin == last && n % 2 == 0);
+            let sigma = if edge { 0.0 } else { (self.psd(bin as f64 * df) * df / 4.0).sqrt() };
+            *x = realfft::num_complex::Complex::new(sigma * re, sigma * im);
+        }
+        let mut samples = inverse.make_output_vec();
+        inverse.process(&mut spectrum, &mut samples).map_err(|e| crate::error::Error::Record {
+            source_name: name.to_string(),
+            message: format!("cannot synthesise the noise: {e}"),
+        })?;
+        for (i, s) in samples.iter_mut().enumerate() {
+            *s *= self.envelope_at(i as f64 * self.dt_s);
+        }
+        if let Intensity::PgaG(pga) = self.intensity {
+            let peak = samples.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            samples.iter_mut().for_each(|s| *s *= pga * G_TO_M_S2 / peak);
+        }
+        let meta = RecordMeta {
+            format: "generated".into(),
+            component: Some(format!("realisation {} of seed {}", k + 1, self.seed)),
+            units: "m/s2".into(),
+            ..RecordMeta::default()
+        };
+        Ok(GroundMotion::new(name, self.dt_s, samples)?.with_meta(meta))
+    }
+}
