@@ -80,6 +80,17 @@ pub enum Command {
         #[arg(long)]
         peer: Option<PathBuf>,
     },
+    /// Identifies damping (and more) from measured base and floor accelerations (paper §5).
+    Identify {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// Output folder (default: output/<scenario name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The measurement: columns of time, base and floor acceleration ([identify] names them).
+        #[arg(long, value_name = "FILE")]
+        measured: PathBuf,
+    },
     /// Elastic response spectra (PSA, PSV, SD) of every record, with the building's periods.
     Spectrum {
         /// Scenario file (TOML).

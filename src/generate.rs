@@ -191,3 +191,52 @@ impl Generator {
         Ok(GroundMotion::new(name, self.dt_s, samples)?.with_meta(meta))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gen(shape: Shape, envelope: Envelope) -> Generator {
+        Generator { shape, intensity: Intensity::S0(1.0), envelope, duration_s: 20.0, dt_s: 0.01, seed: 3 }
+    }
+
+    #[test]
+    fn the_envelopes_have_their_published_shapes() {
+        let w = Shape::WhiteNoise { lo_hz: 0.5, hi_hz: 20.0 };
+        // Saragoni-Hart (Boore 2003): peak 1 at ε = 0.2 of the duration, η = 0.05 of it at the end.
+        let sh = gen(w, Envelope::SaragoniHart);
+        assert!((sh.envelope_at(4.0) - 1.0).abs() < 1e-12);
+        assert!(sh.envelope_at(3.9) < 1.0 && sh.envelope_at(4.1) < 1.0);
+        assert!((sh.envelope_at(20.0) - 0.05).abs() < 1e-12);
+        let tr = gen(w, Envelope::Trapezoid { rise_s: 2.0, hold_s: 8.0 });
+        assert_eq!(
+            [tr.envelope_at(1.0), tr.envelope_at(5.0), tr.envelope_at(15.0), tr.envelope_at(20.0)],
+            [0.5, 1.0, 0.5, 0.0]
+        );
+    }
+
+    #[test]
+    fn the_spectral_shapes_are_the_closed_forms() {
+        let (fg, zg, ff, zf) = (2.5, 0.6, 0.25, 0.6);
+        let kt = gen(Shape::KanaiTajimi { fg_hz: fg, zeta_g: zg }, Envelope::None);
+        let cp = gen(Shape::CloughPenzien { fg_hz: fg, zeta_g: zg, ff_hz: ff, zeta_f: zf }, Envelope::None);
+        // Kanai-Tajimi at its ground frequency: (1 + 4ζ²)/(4ζ²), times 4π S0.
+        let at_fg = 4.0 * std::f64::consts::PI * (1.0 + 4.0 * zg * zg) / (4.0 * zg * zg);
+        assert!((kt.psd(fg) / at_fg - 1.0).abs() < 1e-12);
+        // Clough-Penzien: Kanai-Tajimi times the high-pass r⁴ / ((1 − r²)² + 4ζ_f² r²), r = f/f_f.
+        for f in [0.01, 0.25, 1.0, 20.0] {
+            let r: f64 = f / ff;
+            let high_pass = r.powi(4) / ((1.0 - r * r).powi(2) + 4.0 * zf * zf * r * r);
+            assert!((cp.psd(f) / (kt.psd(f) * high_pass) - 1.0).abs() < 1e-12, "{f}");
+        }
+        assert!(cp.psd(0.01) < 1e-5 * kt.psd(0.01) && (cp.psd(20.0) / kt.psd(20.0) - 1.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn a_pga_target_is_met_exactly() {
+        let mut g = gen(Shape::WhiteNoise { lo_hz: 0.5, hi_hz: 20.0 }, Envelope::SaragoniHart);
+        g.intensity = Intensity::PgaG(0.3);
+        let r = g.realisation("x", 0).unwrap();
+        assert!((r.pga_m_s2() - 0.3 * G_TO_M_S2).abs() < 1e-12);
+    }
+}

@@ -30,7 +30,9 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         | cli::Command::Spectrum { scenario, out, records }
         | cli::Command::Sweep { scenario, out, records, .. }
         | cli::Command::Merge { scenario, out, records, .. } => (scenario, out, records),
-        cli::Command::Validate { scenario, out, .. } => (scenario, out, &none),
+        cli::Command::Validate { scenario, out, .. } | cli::Command::Identify { scenario, out, .. } => {
+            (scenario, out, &none)
+        }
     };
     let (path, out) = (path.clone(), out.clone());
     let scenario = Scenario::load(&path)?.with_record_files(extra)?;
@@ -43,6 +45,7 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
             inputs.extend(shards.iter().flat_map(|d| [d.join("j1_table.csv"), d.join("sweep.json")]))
         }
         cli::Command::Validate { peer: Some(p), .. } => inputs.push(p.clone()),
+        cli::Command::Identify { measured, .. } => inputs.push(measured.clone()),
         _ => {}
     }
     seismic::output::check_inputs(&dir, &scenario, &inputs)?;
@@ -101,6 +104,13 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
                 );
             }
             files
+        }
+        cli::Command::Identify { measured, .. } => {
+            let m = seismic::identify::read_measurement(&measured, &scenario.identify)?;
+            let mut folder = OutputDir::open(&dir, &inputs)?;
+            let id = seismic::identify::identify(&scenario, &scenario.identify, &m)?;
+            say(&seismic::output::identify_table(&id));
+            seismic::output::write_identify(&id, &mut folder)?
         }
         cli::Command::Spectrum { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;

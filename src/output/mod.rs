@@ -5,6 +5,7 @@ mod csv_out;
 mod design_out;
 mod folder;
 mod frf_out;
+mod identify_out;
 pub mod journal;
 mod json;
 mod spectrum_out;
@@ -15,6 +16,7 @@ mod table;
 pub use csv_out::history_csv;
 pub use design_out::{design_csv, design_json, design_table, ga_history_csv};
 pub use frf_out::{frf_files, frf_summary};
+pub use identify_out::{amplitude_ratio_csv, identify_files, identify_json, identify_table};
 pub use json::summary_json;
 pub use spectrum_out::{spectrum_csv, spectrum_files, spectrum_table};
 pub use sweep_out::{read_shard, read_sweep_table, sweep_files, sweep_table, sweep_table_csv};
@@ -49,6 +51,12 @@ pub fn write_design(c: &DesignComparison, out: &mut OutputDir) -> Result<Vec<Pat
 pub fn write_frf(r: &FrfReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let files = frf_files(r)?;
     out.commit("frf", files)
+}
+
+/// Writes the amplitude ratios and fitted values of `seismic identify` into `out`.
+pub fn write_identify(id: &crate::identify::Identification, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
+    let files = identify_files(id)?;
+    out.commit("identify", files)
 }
 
 /// Writes the spectra of `seismic spectrum` into `out`.

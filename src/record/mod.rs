@@ -436,6 +436,11 @@ fn parse_number(token: &str) -> std::result::Result<f64, String> {
     }
 }
 
+/// The constant step of a time column (s); an uneven or non-increasing column is an error.
+pub fn uniform_time_step(times: &[f64]) -> std::result::Result<f64, String> {
+    columns::uniform_step(times)
+}
+
 /// Refuses a sample count beyond [`MAX_SAMPLES`] before the samples are read.
 fn check_count(line: usize, what: &str, n: usize) -> std::result::Result<(), String> {
     if n > MAX_SAMPLES {

@@ -1,0 +1,377 @@
+//! `seismic identify`: the paper's §5 on a measurement. The base and a floor's absolute
+//! accelerations are low-passed (zero phase), the amplitude ratio |floor / base| is estimated by
+//! Welch's H1 with its coherence, and the parameters named in `[identify] fit` are fitted so that
+//! the small-angle model's amplitude ratio (the quantity `seismic frf` computes) matches it: least
+//! squares on the log amplitude over a band, weighted by coherence, by Levenberg-Marquardt (the
+//! `levenberg-marquardt` crate), with standard errors from the Jacobian at the optimum.
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::{DMatrix, DVector, Dyn, Owned};
+
+use crate::design::{Designer, Tuning};
+use crate::error::{Error, Result};
+use crate::frf::FrequencyResponse;
+use crate::model::{Building, PendulumModel, Structure};
+use crate::scenario::Scenario;
+use crate::solver::exact::LinearSystem;
+
+/// A parameter `[identify] fit` may name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Parameter {
+    /// The damping ratio of absorber k (0-based).
+    AbsorberDamping(usize),
+    /// The frequency ratio of absorber k (0-based).
+    AbsorberFrequency(usize),
+    /// The modal damping ratio of the bare building's mode k (0-based).
+    BuildingDamping(usize),
+}
+
+impl Parameter {
+    /// The name as written in `fit` and in outputs.
+    pub fn name(self) -> String {
+        match self {
+            Self::AbsorberDamping(k) => format!("absorber{}_damping", k + 1),
+            Self::AbsorberFrequency(k) => format!("absorber{}_frequency", k + 1),
+            Self::BuildingDamping(k) => format!("building_damping_{}", k + 1),
+        }
+    }
+}
+
+/// Validated `[identify]` settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// Column names of time (s), base and floor acceleration.
+    pub columns: [String; 3],
+    /// Floor the floor accelerometer is on, 1-based.
+    pub floor: usize,
+    /// Factor from the file's acceleration units to m/s².
+    pub to_m_s2: f64,
+    /// Low-pass cutoff, Hz, and (even) Butterworth order.
+    pub lowpass_hz: f64,
+    /// Butterworth order (even).
+    pub filter_order: usize,
+    /// Welch segment length, s, and overlap fraction.
+    pub segment_s: f64,
+    /// Overlap of the segments, fraction.
+    pub overlap: f64,
+    /// Band of the fit, Hz.
+    pub band_hz: (f64, f64),
+    /// Parameters fitted.
+    pub fit: Vec<Parameter>,
+}
+
+/// A measurement: base and floor absolute accelerations at a constant step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    /// Sample step, s.
+    pub dt_s: f64,
+    /// Base acceleration, m/s².
+    pub base_m_s2: Vec<f64>,
+    /// Floor absolute acceleration, m/s².
+    pub floor_m_s2: Vec<f64>,
+}
+
+/// One fitted parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fitted {
+    /// Which.
+    pub parameter: Parameter,
+    /// Its value before the fit (-).
+    pub initial: f64,
+    /// Its fitted value (-).
+    pub fitted: f64,
+    /// Standard error of the fitted value (-), from the Jacobian at the optimum (neighbouring
+    /// Welch bins are correlated, so it is a lower bound).
+    pub std_error: f64,
+    /// For an absorber's damping: the physical value before and after, with its key
+    /// (`damping_nms` or `damping_ns_per_m`).
+    pub physical: Option<(&'static str, f64, f64)>,
+}
+
+/// Everything `seismic identify` computed.
+#[derive(Debug, Clone)]
+pub struct Identification {
+    /// Settings used.
+    pub settings: Settings,
+    /// Frequencies of the estimate, Hz.
+    pub frequencies_hz: Vec<f64>,
+    /// Measured amplitude ratio |H1|.
+    pub measured: Vec<f64>,
+    /// Coherence.
+    pub coherence: Vec<f64>,
+    /// The model's amplitude ratio before and after the fit.
+    pub model_initial: Vec<f64>,
+    /// After the fit.
+    pub model_fitted: Vec<f64>,
+    /// The fitted parameters.
+    pub parameters: Vec<Fitted>,
+    /// RMS of the weighted log residual over the band, before and after.
+    pub residual_initial: f64,
+    /// After the fit.
+    pub residual_fitted: f64,
+    /// Welch segments averaged.
+    pub segments: usize,
+}
+
+/// Reads a measurement file: a CSV (or whitespace) table with a header naming the columns.
+pub fn read_measurement(path: &std::path::Path, s: &Settings) -> Result<Measurement> {
+    let shown = path.display().to_string();
+    let fail = |m: String| Error::Record { source_name: shown.clone(), message: m };
+    let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(fail)?;
+    let mut lines =
+        text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with(['#', '%']));
+    let (_, header) = lines.next().ok_or_else(|| fail("the file is empty".into()))?;
+    let split = |l: &str| -> Vec<String> {
+        if l.contains(',') {
+            l.split(',').map(|x| x.trim().to_string()).collect()
+        } else {
+            l.split_whitespace().map(String::from).collect()
+        }
+    };
+    let names = split(header);
+    let index = |name: &str| {
+        names.iter().position(|n| n == name).ok_or_else(|| {
+            fail(format!("line 1: no column {name:?} (the header has {names:?}); set [identify] columns"))
+        })
+    };
+    let idx = [index(&s.columns[0])?, index(&s.columns[1])?, index(&s.columns[2])?];
+    let (mut t, mut base, mut floor) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, line) in lines {
+        let fields = split(line);
+        let get = |k: usize| -> std::result::Result<f64, String> {
+            let token = fields.get(idx[k]).ok_or_else(|| format!("line {}: no column {}", i + 1, idx[k] + 1))?;
+            let v: f64 = token.parse().map_err(|_| format!("line {}: {token:?} is not a number", i + 1))?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(format!("line {}: {token:?} is not a finite number", i + 1))
+            }
+        };
+        t.push(get(0).map_err(fail)?);
+        base.push(get(1).map_err(fail)? * s.to_m_s2);
+        floor.push(get(2).map_err(fail)? * s.to_m_s2);
+    }
+    let dt_s = crate::record::uniform_time_step(&t).map_err(fail)?;
+    Ok(Measurement { dt_s, base_m_s2: base, floor_m_s2: floor })
+}
+
+/// The model's parameters: the absorbers' tunings and the building's damping ratios.
+#[derive(Debug, Clone)]
+struct Model<'a> {
+    scenario: &'a Scenario,
+    tunings: Vec<Tuning>,
+    damping: Vec<f64>,
+}
+
+impl Model<'_> {
+    fn value(&self, p: Parameter) -> f64 {
+        match p {
+            Parameter::AbsorberDamping(k) => self.tunings[k].damping_ratio,
+            Parameter::AbsorberFrequency(k) => self.tunings[k].frequency_ratio,
+            Parameter::BuildingDamping(k) => self.damping[k],
+        }
+    }
+
+    fn with(&self, params: &[Parameter], values: &[f64]) -> Self {
+        let mut m = self.clone();
+        for (p, v) in params.iter().zip(values) {
+            match *p {
+                Parameter::AbsorberDamping(k) => m.tunings[k].damping_ratio = *v,
+                Parameter::AbsorberFrequency(k) => m.tunings[k].frequency_ratio = *v,
+                Parameter::BuildingDamping(k) => m.damping[k] = *v,
+            }
+        }
+        m
+    }
+
+    /// The designed absorbers of these parameters.
+    fn absorbers(&self) -> Result<Vec<crate::design::DesignedAbsorber>> {
+        let s = self.scenario;
+        let b = &s.building;
+        let building =
+            Building::new(b.masses_kg().to_vec(), b.storey_stiffness_n_per_m().to_vec(), self.damping.clone())?;
+        let a = &s.analysis;
+        let designer = Designer::new(&building, &s.absorbers, a.gravity_m_s2, a.response_floor, &s.design)?;
+        Ok(designer.fixed_design(&self.tunings, crate::scenario::TuningName::Manual)?.absorbers)
+    }
+
+    /// The amplitude ratio |floor / base| of the small-angle model at `freqs`.
+    fn curve(&self, floor: usize, freqs: &[f64]) -> Result<Vec<f64>> {
+        let s = self.scenario;
+        let b = &s.building;
+        let building =
+            Building::new(b.masses_kg().to_vec(), b.storey_stiffness_n_per_m().to_vec(), self.damping.clone())?;
+        let absorbers = self.absorbers()?.iter().map(|d| d.absorber).collect();
+        let structure = Structure::new(&building, absorbers, PendulumModel::Linear, s.analysis.gravity_m_s2)?;
+        Ok(FrequencyResponse::new(LinearSystem::at_rest(&structure), floor - 1).curve(freqs))
+    }
+}
+
+/// The least-squares problem of the fit, in the logarithms of the parameters (kept positive).
+struct Fit<'a> {
+    model: &'a Model<'a>,
+    params: &'a [Parameter],
+    floor: usize,
+    freqs: &'a [f64],
+    log_measured: Vec<f64>,
+    weights: Vec<f64>,
+    x: DVector<f64>,
+}
+
+impl Fit<'_> {
+    fn residuals_at(&self, x: &DVector<f64>) -> Option<DVector<f64>> {
+        let values: Vec<f64> = x.iter().map(|v| v.exp()).collect();
+        let curve = self.model.with(self.params, &values).curve(self.floor, self.freqs).ok()?;
+        let r: Vec<f64> =
+            curve.iter().zip(&self.log_measured).zip(&self.weights).map(|((m, y), w)| w * (m.ln() - y)).collect();
+        r.iter().all(|v| v.is_finite()).then(|| DVector::from_vec(r))
+    }
+
+    fn jacobian_at(&self, x: &DVector<f64>) -> Option<DMatrix<f64>> {
+        let r0 = self.residuals_at(x)?;
+        let mut j = DMatrix::zeros(r0.len(), x.len());
+        for c in 0..x.len() {
+            let h = 1e-6 * x[c].abs().max(1.0);
+            let (mut up, mut down) = (x.clone(), x.clone());
+            up[c] += h;
+            down[c] -= h;
+            let d = (self.residuals_at(&up)? - self.residuals_at(&down)?) / (2.0 * h);
+            j.set_column(c, &d);
+        }
+        Some(j)
+    }
+}
+
+impl LeastSquaresProblem<f64, Dyn, Dyn> for Fit<'_> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, x: &DVector<f64>) {
+        self.x.copy_from(x);
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.x.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        self.residuals_at(&self.x)
+    }
+
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        self.jacobian_at(&self.x)
+    }
+}
+
+/// Identifies the parameters of `[identify] fit` from `m`.
+pub fn identify(scenario: &Scenario, s: &Settings, m: &Measurement) -> Result<Identification> {
+    let fail =
+        |message: String| Error::Scenario { path: scenario.path.clone(), message: format!("identify: {message}") };
+    if s.fit.is_empty() {
+        return Err(fail("[identify] fit names nothing to fit (the scenario has no absorbers?)".into()));
+    }
+    let nyquist = 0.5 / m.dt_s;
+    if s.band_hz.1 >= nyquist || s.lowpass_hz >= nyquist {
+        return Err(fail(format!(
+            "the band ({} Hz) and the low-pass ({} Hz) must lie below the measurement's {nyquist} Hz Nyquist frequency",
+            s.band_hz.1, s.lowpass_hz
+        )));
+    }
+    let segment = (s.segment_s / m.dt_s).round() as usize;
+    if m.base_m_s2.len() < segment || segment < 16 {
+        return Err(fail(format!(
+            "the measurement holds {} samples ({:.1} s), less than one {} s segment (segment_s)",
+            m.base_m_s2.len(),
+            m.base_m_s2.len() as f64 * m.dt_s,
+            s.segment_s
+        )));
+    }
+    let base = crate::signal::lowpass_zero_phase(&m.base_m_s2, m.dt_s, s.lowpass_hz, s.filter_order).map_err(fail)?;
+    let floor = crate::signal::lowpass_zero_phase(&m.floor_m_s2, m.dt_s, s.lowpass_hz, s.filter_order).map_err(fail)?;
+    let est = crate::signal::h1(&base, &floor, m.dt_s, segment, s.overlap);
+    let in_band: Vec<usize> = (0..est.frequencies_hz.len())
+        .filter(|&k| (s.band_hz.0..=s.band_hz.1).contains(&est.frequencies_hz[k]))
+        .collect();
+    let energy: f64 = in_band.iter().map(|&k| est.gxx[k]).sum();
+    let total: f64 = est.gxx.iter().sum();
+    if in_band.len() < 4 || !(energy > 1e-6 * total) || !(energy > 0.0) {
+        return Err(fail(format!(
+            "the base signal has no energy in the {}-{} Hz band: nothing to estimate the amplitude ratio from",
+            s.band_hz.0, s.band_hz.1
+        )));
+    }
+    let a = &scenario.analysis;
+    let designer =
+        Designer::new(&scenario.building, &scenario.absorbers, a.gravity_m_s2, a.response_floor, &scenario.design)?;
+    let design = designer.design(&|i| scenario.absorbers[i].tuning, None)?;
+    let model = Model {
+        scenario,
+        tunings: design.absorbers.iter().map(|d| d.tuning).collect(),
+        damping: scenario.building.damping_ratios().to_vec(),
+    };
+    let freqs: Vec<f64> = in_band.iter().map(|&k| est.frequencies_hz[k]).collect();
+    let measured: Vec<f64> = est.h1.iter().map(|h| h.norm()).collect();
+    let fit = Fit {
+        model: &model,
+        params: &s.fit,
+        floor: s.floor,
+        freqs: &freqs,
+        log_measured: in_band.iter().map(|&k| measured[k].ln()).collect(),
+        weights: in_band.iter().map(|&k| est.coherence[k].sqrt()).collect(),
+        x: DVector::from_iterator(s.fit.len(), s.fit.iter().map(|p| model.value(*p).ln())),
+    };
+    let x0 = fit.x.clone();
+    let r0 = fit.residuals_at(&x0).ok_or_else(|| fail("the initial model has no finite response".into()))?;
+    let (fit, report) = LevenbergMarquardt::new().minimize(fit);
+    if !report.termination.was_successful() {
+        return Err(fail(format!("the fit did not converge ({:?})", report.termination)));
+    }
+    let x = fit.x.clone();
+    let r = fit.residuals_at(&x).ok_or_else(|| fail("the fitted model has no finite response".into()))?;
+    let j = fit.jacobian_at(&x).ok_or_else(|| fail("no Jacobian at the fit".into()))?;
+    let dof = (r.len() as f64 - x.len() as f64).max(1.0);
+    let s2 = r.norm_squared() / dof;
+    let cov = (j.transpose() * &j)
+        .try_inverse()
+        .ok_or_else(|| fail("the fitted parameters are not independent (singular JᵀJ): fit fewer".into()))?
+        * s2;
+    let fitted_values: Vec<f64> = x.iter().map(|v| v.exp()).collect();
+    let fitted_model = model.with(&s.fit, &fitted_values);
+    let before = model.absorbers()?;
+    let after = fitted_model.absorbers()?;
+    let parameters = s
+        .fit
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| {
+            let physical = match p {
+                Parameter::AbsorberDamping(k) => {
+                    let (key, b) = before[k].absorber.physical()[1];
+                    Some((key, b, after[k].absorber.physical()[1].1))
+                }
+                _ => None,
+            };
+            Fitted {
+                parameter: p,
+                initial: x0[i].exp(),
+                fitted: fitted_values[i],
+                std_error: fitted_values[i] * cov[(i, i)].max(0.0).sqrt(),
+                physical,
+            }
+        })
+        .collect();
+    let rms = |v: &DVector<f64>| (v.norm_squared() / v.len() as f64).sqrt();
+    Ok(Identification {
+        settings: s.clone(),
+        model_initial: model.curve(s.floor, &est.frequencies_hz)?,
+        model_fitted: fitted_model.curve(s.floor, &est.frequencies_hz)?,
+        frequencies_hz: est.frequencies_hz,
+        measured,
+        coherence: est.coherence,
+        parameters,
+        residual_initial: rms(&r0),
+        residual_fitted: rms(&r),
+        segments: est.segments,
+    })
+}
