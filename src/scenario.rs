@@ -1364,7 +1364,7 @@ fn record(
         FormatName::Esm => RecordFormat::Esm,
         FormatName::Cosmos => RecordFormat::Cosmos,
     };
-    let column = r.column.or(builtin.map(|b| b.column)).unwrap_or(1);
+    let column = r.column.or(builtin.map(|b| b.column));
     let name = r.name.unwrap_or_else(|| default_record_name(&file));
     check_name("name", &name)?;
     if is_reserved_record_name(&name) {

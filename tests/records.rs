@@ -9,14 +9,14 @@ fn read(file: &str, options: ReadOptions) -> seismic::record::GroundMotion {
 }
 
 fn column(c: usize) -> ReadOptions {
-    ReadOptions { column: c, ..ReadOptions::default() }
+    ReadOptions { column: Some(c), ..ReadOptions::default() }
 }
 
 /// (file, column, samples, dt, PGA as PROVENANCE.md prints it, its unit in m/s², printed digits).
 const TABLE: [(&str, usize, usize, f64, f64, f64, f64); 15] = [
     ("RSN6_IMPVALL.I_I-ELC180.AT2", 1, 5372, 0.01, 0.2808, G_TO_M_S2, 1e-4),
     ("RSN6_IMPVALL.I_I-ELC270.AT2", 1, 5346, 0.01, 0.2107, G_TO_M_S2, 1e-4),
-    ("elcentro_1940_ns_chopra.csv", 1, 1560, 0.02, 0.3188, G_TO_M_S2, 1e-4),
+    ("elcentro_1940_ns_chopra.csv", 2, 1560, 0.02, 0.3188, G_TO_M_S2, 1e-4), // column 1 is its time
     ("kobe_1995_jma_ns_ew.txt", 1, 6000, 0.005, 825.0, 0.01, 1.0),
     ("kobe_1995_jma_ns_ew.txt", 2, 6000, 0.005, 619.0, 0.01, 1.0),
     ("benchmark_suite/sylmar.txt", 1, 6000, 0.005, 858.0, 0.01, 1.0),
@@ -54,7 +54,7 @@ fn newhall_needs_units_and_dt_and_reads_with_them() {
     assert!(err.contains("dt_s"), "{err}");
     for (col, pga) in [(1, 722.0), (2, 643.0)] {
         let o = ReadOptions {
-            column: col,
+            column: Some(col),
             units: Some(AccelerationUnits::CentimetresPerSecond2),
             dt_s: Some(0.005),
             ..ReadOptions::default()
@@ -166,7 +166,7 @@ fn readers_cope_with_real_world_layouts() {
     let g = parse_record(
         cols,
         "cols.txt",
-        &ReadOptions { column: 2, format: RecordFormat::Columns, ..ReadOptions::default() },
+        &ReadOptions { column: Some(2), format: RecordFormat::Columns, ..ReadOptions::default() },
     )
     .unwrap();
     assert_eq!(g.samples_m_s2(), &[2.0, 4.0]);

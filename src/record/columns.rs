@@ -5,9 +5,10 @@
 use super::units::{in_text, mentions, Stated};
 use super::{parse_number, AccelerationUnits, Raw, ReadOptions, RecordFormat, MAX_SAMPLES};
 
-/// Reads a column file as `format` says (`Auto`: a time column where a header names one).
+/// Reads a column file as `format` says (`Auto`: a time column where a header names one; a
+/// first column that rises like a time with no header saying so is refused, asking for `format`).
 pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> Result<Raw, String> {
-    let mut dt_s = None;
+    let mut dt_stated: Option<(usize, f64)> = None;
     let mut header: Option<Vec<String>> = None;
     let mut comment_names: Option<Vec<String>> = None;
     let mut text_lines = Vec::new();
@@ -16,10 +17,11 @@ pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> 
     // silently split decimal-comma numbers.
     let mut separator: Option<char> = None;
     let mut stated: Vec<(usize, AccelerationUnits)> = Vec::new();
-    // Every sample of every row in one buffer, and per row its line, start and length: 8 bytes
-    // a value, so a record at the size limit fits in memory.
+    // Every value in one buffer, rows of one width: 8 bytes a value, so a record at the size
+    // limit fits in memory.
     let mut flat: Vec<f64> = Vec::new();
-    let mut rows: Vec<(usize, usize, usize)> = Vec::new();
+    let mut width: Option<(usize, usize)> = None;
+    let mut rows = 0usize;
     for (i, line) in text.lines().enumerate() {
         let trimmed = line.trim();
         if trimmed.is_empty() {
@@ -27,13 +29,19 @@ pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> 
         }
         if let Some(comment) = trimmed.strip_prefix('%').or_else(|| trimmed.strip_prefix('#')) {
             stated.extend(stated_units(comment, i + 1)?.into_iter().map(|u| (i + 1, u)));
-            if dt_s.is_none() {
-                dt_s = dt_in_text(comment);
-                if dt_s.is_some_and(f64::is_nan) {
+            if let Some(dt) = dt_in_text(comment) {
+                if dt.is_nan() {
                     return Err(format!("line {}: the sample step is written as a fraction: write dt = 0.01 s", i + 1));
                 }
+                match dt_stated {
+                    None => dt_stated = Some((i + 1, dt)),
+                    Some((l, d)) if (d - dt).abs() > 1e-9 * d => {
+                        return Err(format!("line {}: states dt = {dt} s but line {l} states {d} s", i + 1))
+                    }
+                    Some(_) => {}
+                }
             }
-            if rows.is_empty() && names_time(comment) {
+            if rows == 0 && names_time(comment) {
                 comment_names = Some(names(comment));
             }
             continue;
@@ -51,7 +59,7 @@ pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> 
                 i + 1
             ));
         }
-        if !starts_numeric && rows.is_empty() {
+        if !starts_numeric && rows == 0 {
             text_lines.push((i + 1, trimmed));
             if header.is_none() {
                 stated.extend(stated_units(trimmed, i + 1)?.into_iter().map(|u| (i + 1, u)));
@@ -83,61 +91,80 @@ pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> 
                 i + 1
             ));
         }
-        if rows.len() >= MAX_SAMPLES {
+        match width {
+            None => width = Some((i + 1, fields.len())),
+            Some((l, w)) if w != fields.len() => {
+                return Err(format!(
+                    "line {}: {} values where line {l} has {w}: rows of unequal length (wrapped samples, a count or step line, a cut row) are not read as columns",
+                    i + 1,
+                    fields.len()
+                ))
+            }
+            Some(_) => {}
+        }
+        if rows >= MAX_SAMPLES {
             return Err(format!("line {}: more than the {MAX_SAMPLES}-sample limit of a record", i + 1));
         }
-        let start = flat.len();
         for f in &fields {
             flat.push(parse_number(f).map_err(|e| format!("line {}: {e}", i + 1))?);
         }
-        rows.push((i + 1, start, fields.len()));
+        rows += 1;
     }
     // Where the file states its units two ways the scenario's `units` decides.
     let units = match (units_of(&stated), options.units) {
         (Err(_), Some(given)) => Some(given),
         (result, _) => result?,
     };
-    if text_lines.len() > 1 && rows.is_empty() {
+    if text_lines.len() > 1 && rows == 0 {
         return Err(unsupported(&text_lines));
     }
-    let header_names_time = header.as_ref().and_then(|h| h.first()).is_some_and(|f| is_time_name(f));
+    let (first_line, w) = width.ok_or("no samples in the file")?;
+    let at = |r: usize, c: usize| flat[r * w + c];
+    let names_of = header.clone().or_else(|| comment_names.clone());
+    let time_named = names_of.as_ref().and_then(|h| h.first()).is_some_and(|f| is_time_name(f));
+    let rising = rows >= 3 && w >= 2 && (1..rows).all(|r| at(r, 0) > at(r - 1, 0));
     let has_time = match format {
         RecordFormat::TimeValue => true,
         RecordFormat::Columns => false,
-        _ => {
-            let named = header_names_time || comment_names.is_some();
-            if !named && header.is_none() && looks_like_time(&flat, &rows) {
-                return Err(
-                    "the first column rises evenly like a time column, but no header says so: give format = \"time-value\" (time, then acceleration) or format = \"columns\" (every column a series)"
-                        .into(),
-                );
-            }
-            named
+        _ if time_named => true,
+        _ if rising => {
+            return Err(
+                "the first column rises like a time column, but no header names it time: give format = \"time-value\" (time, then acceleration) or format = \"columns\" (every column a series)"
+                    .into(),
+            )
         }
+        _ => false,
     };
-    let column = if has_time && options.column == 1 { 2 } else { options.column };
+    let column = options.column.unwrap_or(if has_time { 2 } else { 1 });
     if column == 0 {
         return Err("column 0 does not exist: columns are counted from 1".into());
     }
-    let mut values = Vec::with_capacity(rows.len());
-    let mut times = Vec::new();
-    for &(line, start, len) in &rows {
-        let row = &flat[start..start + len];
-        let v = row
-            .get(column - 1)
-            .ok_or_else(|| format!("line {line}: no column {column} (the line has {})", row.len()))?;
-        values.push(*v);
-        if has_time {
-            times.push(row[0]);
+    if column > w {
+        return Err(format!("line {first_line}: no column {column} (the line has {w})"));
+    }
+    if has_time && column == 1 {
+        return Err("column = 1 is the time column: give the column of the acceleration".into());
+    }
+    let values: Vec<f64> = if w == 1 { flat.clone() } else { (0..rows).map(|r| at(r, column - 1)).collect() };
+    if w == 1 && rows > 2 && values[0].fract() == 0.0 && values[0] as usize == rows - 1 {
+        return Err(format!(
+            "line {first_line}: {} is the number of samples that follow, not a sample: remove it or give the format",
+            values[0]
+        ));
+    }
+    let mut dt_s = dt_stated.map(|d| d.1);
+    if has_time {
+        let times: Vec<f64> = (0..rows).map(|r| at(r, 0)).collect();
+        let factor = time_unit(names_of.as_ref().and_then(|h| h.first()).map_or("", String::as_str))?;
+        let dt = uniform_step(&times)? * factor;
+        if let Some((l, d)) = dt_stated {
+            if (d - dt).abs() > 1e-6 * dt {
+                return Err(format!("line {l} states dt = {d} s but the time column steps by {dt} s"));
+            }
         }
+        dt_s = Some(dt);
     }
     drop(flat);
-    if values.is_empty() {
-        return Err("no samples in the file".into());
-    }
-    if has_time {
-        dt_s = Some(uniform_step(&times)?);
-    }
     let format_name = if has_time { "time-value" } else { "columns" };
     let component = header.or(comment_names).and_then(|h| h.get(column - 1).cloned());
     Ok(Raw { units, dt_s, component, ..Raw::plain(format_name, values) })
@@ -199,26 +226,38 @@ fn is_decimal_comma(field: &str) -> bool {
 /// True when a comment reads as column names starting with time: `# time (s)  acc (g)`.
 fn names_time(comment: &str) -> bool {
     let n = names(comment);
-    n.len() >= 2 && n.first().is_some_and(|f| is_time_name(f))
+    // A comment is a header only when it reads as a few names, the first plainly `time`/`t`
+    // (free prose such as "second column consists of ..." is not).
+    (2..=8).contains(&n.len())
+        && n.first().is_some_and(|f| {
+            let word: String = f.chars().take_while(|c| c.is_alphabetic()).collect();
+            word == "time" || word == "t"
+        })
 }
 
 fn is_time_name(name: &str) -> bool {
     let n = name.trim().to_ascii_lowercase();
-    n.starts_with("time")
-        || n == "t"
-        || n.starts_with("t ")
-        || n.starts_with("t(")
-        || n.starts_with("t [")
+    let word: String = n.chars().take_while(|c| c.is_alphabetic()).collect();
+    ["time", "t", "sec", "secs", "second", "seconds", "s", "zeit", "tiempo", "temps", "tempo"].contains(&word.as_str())
+        || n.starts_with("time")
         || n == "t_s"
 }
 
-/// True when the rows have two or more columns and the first rises by an even step.
-fn looks_like_time(flat: &[f64], rows: &[(usize, usize, usize)]) -> bool {
-    if rows.len() < 3 || rows.iter().any(|r| r.2 < 2) {
-        return false;
+/// The factor from a time column's unit to seconds: `(s)`, `[s]`, `_s` or none: 1; `(ms)`: 1e-3.
+fn time_unit(name: &str) -> Result<f64, String> {
+    let n = name.to_ascii_lowercase().replace(' ', "");
+    let unit: String = n
+        .split(['(', '['])
+        .nth(1)
+        .map(|u| u.trim_end_matches([')', ']']).to_string())
+        .or_else(|| n.rsplit_once('_').map(|(_, u)| u.to_string()))
+        .unwrap_or_default();
+    match unit.as_str() {
+        "" | "s" | "sec" | "secs" | "seconds" => Ok(1.0),
+        "ms" | "msec" => Ok(1e-3),
+        "min" => Ok(60.0),
+        other => Err(format!("the time column's unit {other:?} is not understood (give s or ms)")),
     }
-    let times: Vec<f64> = rows.iter().map(|r| flat[r.1]).collect();
-    uniform_step(&times).is_ok()
 }
 
 /// The refusal of a file with a header this reader does not know, naming what it looks like.
@@ -248,6 +287,9 @@ fn unsupported(text_lines: &[(usize, &str)]) -> String {
 fn dt_in_text(line: &str) -> Option<f64> {
     let l = line.to_ascii_lowercase();
     l.match_indices("dt").find_map(|(at, _)| {
+        if l[..at].chars().next_back().is_some_and(|c| c.is_alphanumeric()) {
+            return None; // inside a word ("Schmidt")
+        }
         let rest = l[at + 2..].trim_start();
         let rest = rest.strip_prefix('=').or_else(|| rest.strip_prefix(':'))?.trim_start();
         let end = rest

@@ -119,8 +119,9 @@ impl RecordFormat {
 pub struct ReadOptions {
     /// Layout.
     pub format: RecordFormat,
-    /// 1-based column of the acceleration (counting a time column, if any).
-    pub column: usize,
+    /// 1-based column of the acceleration, counting a time column (None: the first after the
+    /// time column, or the first).
+    pub column: Option<usize>,
     /// Units, where the file does not state them.
     pub units: Option<AccelerationUnits>,
     /// Sample step in s, where the file does not state it.
@@ -129,7 +130,7 @@ pub struct ReadOptions {
 
 impl Default for ReadOptions {
     fn default() -> Self {
-        Self { format: RecordFormat::Auto, column: 1, units: None, dt_s: None }
+        Self { format: RecordFormat::Auto, column: None, units: None, dt_s: None }
     }
 }
 
