@@ -1,7 +1,7 @@
 //! PEER NGA-West1/West2 AT2: three free lines (the third stating the series and its units),
 //! then `NPTS= n, DT= dt SEC` (or the older `n dt` form), then the samples, the last line padded.
 
-use super::units::{in_text, Stated};
+use super::units::{in_text, unknown_slashed, Stated};
 use super::{check_count, parse_number, AccelerationUnits, Raw};
 
 /// Reads an AT2 file.
@@ -13,7 +13,11 @@ pub(super) fn parse(text: &str) -> Result<Raw, String> {
     let (npts, dt) = npts_dt(header)
         .ok_or_else(|| format!("line {}: cannot read NPTS and DT from {:?}", header_line + 1, header.trim()))?;
     check_count(header_line + 1, "NPTS", npts)?;
-    let units = units_of(&lines[..header_line])?;
+    // The units line is the one before NPTS (line 3); the NPTS line may state them too. The
+    // title and station lines are never read for units ("Gal Canyon").
+    let units_lines: Vec<(usize, &str)> =
+        [header_line.checked_sub(1), Some(header_line)].into_iter().flatten().map(|i| (i, lines[i])).collect();
+    let units = units_of(&units_lines)?;
     let mut values = Vec::with_capacity(npts.min(8 * lines.len()));
     for (i, line) in lines.iter().enumerate().skip(header_line + 1) {
         for token in line.split_whitespace() {
@@ -29,10 +33,17 @@ pub(super) fn parse(text: &str) -> Result<Raw, String> {
 
 /// The units the header lines state: the line that speaks of units must name known ones; a
 /// header silent about units is in g, as PEER writes it.
-fn units_of(header: &[&str]) -> Result<AccelerationUnits, String> {
-    for (i, line) in header.iter().enumerate() {
-        match in_text(line) {
-            Stated::Units(u) => return Ok(u),
+fn units_of(header: &[(usize, &str)]) -> Result<AccelerationUnits, String> {
+    let mut found: Option<(usize, AccelerationUnits)> = None;
+    for &(i, line) in header {
+        if let Some(token) = unknown_slashed(line) {
+            return Err(format!(
+                "line {}: units {token:?} are not an acceleration seismic reads (g, gal, cm/s2, m/s2)",
+                i + 1
+            ));
+        }
+        let u = match in_text(line) {
+            Stated::Units(u) => u,
             Stated::Unknown(token) => {
                 return Err(format!("line {}: units {token:?} not understood (expected g, gal, cm/s2 or m/s2)", i + 1))
             }
@@ -43,10 +54,16 @@ fn units_of(header: &[&str]) -> Result<AccelerationUnits, String> {
                     line.trim()
                 ))
             }
-            Stated::Nothing => {}
+            Stated::Nothing => continue,
+        };
+        match found {
+            Some((l, f)) if f != u => {
+                return Err(format!("line {} states {} but line {} states {}", i + 1, u.name(), l + 1, f.name()))
+            }
+            _ => found = Some((i, u)),
         }
     }
-    Ok(AccelerationUnits::G)
+    Ok(found.map_or(AccelerationUnits::G, |f| f.1))
 }
 
 /// Reads `NPTS=   5372, DT=   .0100 SEC,` or `5372  0.0100  NPTS, DT`.

@@ -2,7 +2,7 @@
 //! comment), samples in whitespace-, comma- or semicolon-separated columns, with or without a
 //! time column.
 
-use super::units::{in_text, mentions, Stated};
+use super::units::{in_text, mentions, unknown_slashed, Stated};
 use super::{parse_number, AccelerationUnits, Raw, ReadOptions, RecordFormat, MAX_SAMPLES};
 
 /// Reads a column file as `format` says (`Auto`: a time column where a header names one; a
@@ -188,6 +188,11 @@ fn units_of(stated: &[(usize, AccelerationUnits)]) -> Result<Option<Acceleration
 fn stated_units(text: &str, line: usize) -> Result<Vec<AccelerationUnits>, String> {
     if let Stated::Unknown(token) = in_text(text) {
         return Err(format!("line {line}: units {token:?} not understood (expected g, gal, cm/s2 or m/s2)"));
+    }
+    if let Some(token) = unknown_slashed(text) {
+        return Err(format!(
+            "line {line}: units {token:?} are not an acceleration seismic reads (g, gal, cm/s2, m/s2)"
+        ));
     }
     Ok(mentions(text))
 }

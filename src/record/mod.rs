@@ -278,11 +278,11 @@ impl GroundMotion {
 pub fn parse_record(text: &str, source: &str, options: &ReadOptions) -> Result<GroundMotion> {
     let fail = |message: String| Error::Record { source_name: source.to_string(), message };
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    refuse_other_series(source, text).map_err(fail)?;
     let format = match options.format {
         RecordFormat::Auto => detect(text),
         other => other,
     };
+    refuse_other_series(source, text, format).map_err(fail)?;
     let raw = match format {
         RecordFormat::At2 => at2::parse(text),
         RecordFormat::Knet => knet::parse(text),
@@ -328,7 +328,11 @@ fn detect(text: &str) -> RecordFormat {
         RecordFormat::Esm
     } else if first.contains("(Format v") || head.iter().any(|l| l.contains("Integer-header values follow")) {
         RecordFormat::Cosmos
-    } else if head.iter().take(4).any(|l| l.to_ascii_uppercase().contains("NPTS")) {
+    } else if head
+        .iter()
+        .take(4)
+        .any(|l| l.to_ascii_uppercase().contains("NPTS") && !l.trim_start().starts_with(['#', '%']))
+    {
         RecordFormat::At2
     } else {
         RecordFormat::Auto
@@ -337,7 +341,7 @@ fn detect(text: &str) -> RecordFormat {
 
 /// Refuses velocity and displacement series (PEER `.VT2` / `.DT2`, headers that say so): the
 /// analysis needs accelerations, and reading one as such is a silent 1000x error.
-fn refuse_other_series(source: &str, text: &str) -> std::result::Result<(), String> {
+fn refuse_other_series(source: &str, text: &str, format: RecordFormat) -> std::result::Result<(), String> {
     let lower = source.to_ascii_lowercase();
     for (ext, what) in [(".vt2", "velocity"), (".dt2", "displacement")] {
         if lower.ends_with(ext) {
@@ -347,10 +351,22 @@ fn refuse_other_series(source: &str, text: &str) -> std::result::Result<(), Stri
             ));
         }
     }
-    for (i, line) in text.lines().take(4).enumerate() {
+    // The free-text header: AT2's three lines; a column file's lines before its first number.
+    let header: Vec<&str> = match format {
+        RecordFormat::At2 => text.lines().take(3).collect(),
+        RecordFormat::Knet | RecordFormat::Esm | RecordFormat::Cosmos => Vec::new(),
+        _ => text
+            .lines()
+            .take(100)
+            .take_while(|l| !l.split_whitespace().next().is_some_and(|t| t.parse::<f64>().is_ok()))
+            .collect(),
+    };
+    for (i, line) in header.iter().enumerate() {
         let upper = line.to_ascii_uppercase();
+        let words: Vec<&str> = upper.split(|c: char| !c.is_ascii_alphabetic()).collect();
         for what in ["VELOCITY", "DISPLACEMENT"] {
-            if upper.contains(&format!("{what} TIME SERIES")) || upper.contains(&format!("{what} TIME HISTORY")) {
+            let said = words.iter().any(|w| w.starts_with(what)) && !upper.contains("ACCEL");
+            if said {
                 return Err(format!(
                     "line {}: {:?}: a {} series; seismic reads accelerations only",
                     i + 1,

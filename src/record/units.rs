@@ -90,7 +90,7 @@ pub fn mentions(line: &str) -> Vec<AccelerationUnits> {
         lower.split(|c: char| c.is_whitespace() || c == ',' || c == ';').filter(|w| !w.is_empty()).collect();
     for (i, w) in words.iter().enumerate() {
         let slashed = w.contains('/') || *w == "gal" || *w == "gals";
-        let after_in = i > 0 && matches!(words[i - 1], "in" | "of") && parse_token(w).is_some();
+        let after_in = i > 0 && matches!(words[i - 1], "in" | "of" | "to" | "into" | "as") && parse_token(w).is_some();
         if slashed || after_in {
             if let Some(u) = parse_token(w) {
                 add(u);
@@ -98,6 +98,18 @@ pub fn mentions(line: &str) -> Vec<AccelerationUnits> {
         }
     }
     found
+}
+
+/// A units-like word (`cm/sec`, `ft/s2`, `in/s^2`: a length over a time) that is not an
+/// acceleration unit seismic knows — a velocity, or other units — if the line holds one.
+pub fn unknown_slashed(line: &str) -> Option<String> {
+    line.split(|c: char| c.is_whitespace() || c == ',' || c == ';').find_map(|w| {
+        let t = w.trim_matches(|c: char| matches!(c, '(' | ')' | '[' | ']' | '.' | ':' | '='));
+        let (left, right) = t.split_once('/')?;
+        let length = ["cm", "m", "mm", "ft", "in", "km", "mi"].contains(&left.to_ascii_lowercase().as_str());
+        let time = right.to_ascii_lowercase().starts_with('s');
+        (length && time && parse_token(t).is_none()).then(|| t.to_string())
+    })
 }
 
 #[cfg(test)]
@@ -129,6 +141,10 @@ mod tests {
         assert_eq!(in_text("IN UNITS OF FURLONGS"), Stated::Unknown("FURLONGS".into()));
         assert_eq!(in_text("ACCELERATION TIME SERIES"), Stated::Nothing);
         assert_eq!(mentions("% PGA = 0.10 g (0.98 m/s2); acceleration in g"), vec![MetresPerSecond2, G]);
+        assert_eq!(mentions("# converted from cm/s2 to g"), vec![CentimetresPerSecond2, G]);
+        assert_eq!(unknown_slashed("VELOCITY IN CM/SEC"), Some("CM/SEC".into()));
+        assert_eq!(unknown_slashed("acc (ft/s2)"), Some("ft/s2".into()));
+        assert_eq!(unknown_slashed("acc (cm/s2), 10/18/1989"), None);
         assert_eq!(
             mentions("%component (JMA Station - E-W). Acc. in cm/sec^2 and dt=0.005 sec."),
             vec![CentimetresPerSecond2]
