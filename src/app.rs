@@ -245,6 +245,7 @@ pub fn in_scenario(scenario: &Scenario, e: Error) -> Error {
 /// bands past a record's Nyquist frequency, are refused.
 pub fn check_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> {
     for (g, spec) in records.iter().zip(&scenario.records) {
+        let spec = &RecordSpec { name: source_label(spec), ..spec.clone() };
         if g.pga_m_s2() == 0.0 {
             return Err(Error::Record {
                 source_name: spec.name.clone(),
@@ -901,8 +902,18 @@ pub struct RecordSpectrum {
 
 /// The response spectra of every record (as scaled) at the scenario's `[spectrum]` periods and
 /// damping, in parallel.
-pub fn spectra(scenario: &Scenario, records: &[GroundMotion]) -> SpectrumReport {
+pub fn spectra(scenario: &Scenario, records: &[GroundMotion]) -> Result<SpectrumReport> {
     let s = &scenario.spectrum;
+    let work: f64 = records.iter().map(|g| g.samples_m_s2().len() as f64).sum::<f64>() * (s.periods_s.len() + 2) as f64;
+    if work > scenario.analysis.max_steps {
+        return Err(Error::Scenario {
+            path: scenario.path.clone(),
+            message: format!(
+                "[spectrum] {work:.2e} oscillator steps (samples × periods), above [analysis] max_steps = {:e}: give fewer points or raise max_steps",
+                scenario.analysis.max_steps
+            ),
+        });
+    }
     let building_periods_s: Vec<f64> =
         scenario.building.modes().omega_rad_s.iter().map(|w| std::f64::consts::TAU / w).collect();
     let records = records
@@ -919,5 +930,5 @@ pub fn spectra(scenario: &Scenario, records: &[GroundMotion]) -> SpectrumReport 
                 .collect(),
         })
         .collect();
-    SpectrumReport { scenario: scenario.name.clone(), building_periods_s, records }
+    Ok(SpectrumReport { scenario: scenario.name.clone(), building_periods_s, records })
 }

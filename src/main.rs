@@ -114,7 +114,7 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         }
         cli::Command::Spectrum { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
-            let report = seismic::app::spectra(&scenario, &records);
+            let report = seismic::app::spectra(&scenario, &records)?;
             say(&seismic::output::spectrum_table(&report));
             seismic::output::write_spectrum(&report, &mut folder)?
         }

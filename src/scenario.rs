@@ -1314,6 +1314,7 @@ fn expand_files(pattern: &str, base: &Path) -> std::result::Result<Vec<PathBuf>,
             .map_err(|e| format!("files = {pattern:?}: not a valid glob: {e}"))?
             .filter_map(|p| p.ok())
             .filter(|p| p.is_file())
+            .filter(|p| !p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')))
             .collect()
     };
     paths.sort();
@@ -1398,7 +1399,8 @@ fn scale_to(t: RawScaleTo, floors: usize) -> std::result::Result<ScaleTo, String
                 .ok_or_else(|| format!("scale_to.period = {name:?}: give \"T1\" to \"T{floors}\" (a natural period of the bare building)"))?;
             SpectralPeriod::Mode(mode)
         }
-        _ => return Err("scale_to: give period_s (s) or period = \"T1\", not both".into()),
+        (Some(_), Some(_)) => return Err("scale_to: give period_s (s) or period = \"T1\", not both".into()),
+        (None, None) => return Err("scale_to: give the period: period_s (s) or period = \"T1\"".into()),
     };
     Ok(ScaleTo { sa_g: t.sa_g, period })
 }

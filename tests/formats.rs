@@ -207,3 +207,135 @@ fn cosmos_fields_that_touch_are_read_by_width() {
     let g = parse_record(&text, "touch.v1", &ReadOptions::default()).unwrap();
     assert_eq!(&g.samples_m_s2()[..3], &[-1.0, -1.0, 0.0]);
 }
+
+/// Writes `text` to a fresh file named `name` and reads it as a record (default options).
+fn read_file(name: &str, text: &str, extra: &str) -> Result<seismic::record::GroundMotion, String> {
+    let dir = std::env::temp_dir().join(format!("seismic-formats-rt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    load(path.to_str().unwrap(), extra)
+}
+
+fn sine(n: usize) -> Vec<f64> {
+    (0..n).map(|i| 0.3 * (i as f64 * 0.37).sin()).collect()
+}
+
+// Found by an independent red-team pass of the readers; each was misread with exit 0 (or
+// panicked) before its fix.
+#[test]
+fn red_team_time_columns_are_never_read_as_acceleration() {
+    let a = sine(50);
+    let with_time = |header: &str, dt: f64| -> String {
+        format!(
+            "{header}{}",
+            a.iter().enumerate().map(|(i, v)| format!("{:.4} {v}\n", i as f64 * dt)).collect::<String>()
+        )
+    };
+    // A header naming time in other words, or in ms.
+    for header in ["sec acc(g)\n", "seconds,accel (g)\n", "Zeit[s] acc(g)\n"] {
+        let text = with_time(header, 0.01).replace(' ', if header.contains(',') { "," } else { " " });
+        let g = read_file("h.txt", &text, "").unwrap_or_else(|e| panic!("{header}: {e}"));
+        assert!((g.dt_s() - 0.01).abs() < 1e-12 && (g.pga_m_s2() - 0.3 * G_TO_M_S2).abs() < 0.01, "{header}");
+    }
+    let ms = format!(
+        "time (ms) acc (g)\n{}",
+        a.iter().enumerate().map(|(i, v)| format!("{} {v}\n", i * 10)).collect::<String>()
+    );
+    assert_eq!(read_file("ms.txt", &ms, "").unwrap().dt_s(), 0.01);
+    // No header: a rising first column, even with a gap or rounding, is refused.
+    let mut gap = with_time("% acc in g\n", 0.01);
+    gap = gap.lines().filter(|l| !l.starts_with("0.1000")).map(|l| format!("{l}\n")).collect();
+    let err = read_file("gap.txt", &gap, "dt_s = 0.01").unwrap_err();
+    assert!(err.contains("rises like a time column"), "{err}");
+    let hz60 = with_time("% acc in g\n", 1.0 / 60.0);
+    assert!(read_file("hz60.txt", &hz60, "dt_s = 0.0166667").unwrap_err().contains("rises like a time column"));
+    // The step stated two ways, or inside a word.
+    let conflict = format!("# dt = 0.02\n{}", with_time("time (s) acc (g)\n", 0.01));
+    assert!(read_file("c.txt", &conflict, "").unwrap_err().contains("dt = 0.02 s but the time column steps by 0.01 s"));
+    let schmidt =
+        format!("% Schmidt: 2019, acc in g\n% dt = 0.01\n{}", a.iter().map(|v| format!("{v}\n")).collect::<String>());
+    assert_eq!(read_file("s.txt", &schmidt, "").unwrap().dt_s(), 0.01);
+}
+
+#[test]
+fn red_team_units_and_series_stated_in_free_text_are_read_or_refused() {
+    let body: String = sine(20).iter().map(|v| format!("{v}\n")).collect();
+    // NPTS in a comment: a column file, in the units its comment says.
+    let g = read_file("n.txt", &format!("# NPTS= 20, DT= 0.01 SEC, acceleration in cm/s2\n{body}"), "").unwrap();
+    assert_eq!(g.meta().format, "columns");
+    assert!((g.pga_m_s2() - 0.3 * 0.01).abs() < 1e-3);
+    // AT2: the title and station lines are not read for units; a velocity line is refused.
+    let at2 =
+        |line2: &str, line3: &str| format!("PEER NGA STRONG MOTION DATABASE RECORD\n{line2}\n{line3}\n{AT2_BODY}");
+    let g = parse(&at2("Gal Canyon, 1999", "ACCELERATION TIME SERIES IN UNITS OF G")).unwrap();
+    assert!((g.pga_m_s2() - 0.2 * G_TO_M_S2).abs() < 1e-12);
+    for line3 in ["VELOCITY IN CM/SEC", "VELOCITY TIME-SERIES (CM/S)", "DISPLACEMENT IN CM"] {
+        let err = parse(&at2("X", line3)).unwrap_err();
+        assert!(
+            err.contains("line 3")
+                && (err.contains("series; seismic reads accelerations only") || err.contains("not an acceleration")),
+            "{line3}: {err}"
+        );
+    }
+    // Column files: units stated two ways, velocity or foreign units, even with `units` given.
+    assert!(read_file("cv.txt", &format!("# converted from cm/s2 to g\n{body}"), "dt_s = 0.01")
+        .unwrap_err()
+        .contains("two ways"));
+    for header in ["velocity (cm/s)", "acc (ft/s2)"] {
+        let err = read_file("v.txt", &format!("{header}\n{body}"), "units = \"cm/s2\"\ndt_s = 0.01").unwrap_err();
+        assert!(err.contains("line 1"), "{header}: {err}");
+    }
+    // COSMOS: units that contradict the stated Max are caught by the peak check.
+    let v2c = std::fs::read_to_string("tests/data/formats/cosmos/us1000hyfh_akbmrp_AKBMR--n.1000hyfh.BNZ.--.acc.V2c")
+        .unwrap();
+    let err = read_file("g.V2c", &v2c.replace("units=cm/sec2(04)", "units=g(01)"), "").unwrap_err();
+    assert!(err.contains("line 11: the file states a peak of -6.852 cm/s2"), "{err}");
+}
+
+#[test]
+fn red_team_rows_components_and_counts_are_checked() {
+    let v = sine(100);
+    // Wrapped samples and a count line are refused, not read as column 1.
+    let wrapped: String = v.chunks(5).map(|c| c.iter().map(|x| format!("{x} ")).collect::<String>() + "\n").collect();
+    let err = read_file("w.txt", &format!("% acc in g\n{wrapped}9.9\n"), "dt_s = 0.01").unwrap_err();
+    assert!(err.contains("rows of unequal length"), "{err}");
+    let counted: String = format!("% acc in g\n100\n{}", v.iter().map(|x| format!("{x}\n")).collect::<String>());
+    assert!(read_file("cnt.txt", &counted, "dt_s = 0.01").unwrap_err().contains("number of samples that follow"));
+    // time, NS, EW: an explicit column is the column, the time column is not a component.
+    let tne: String = format!(
+        "time (s) ns (g) ew (g)\n{}",
+        v.iter().enumerate().map(|(i, x)| format!("{} {x} {}\n", i as f64 * 0.01, 2.0 * x)).collect::<String>()
+    );
+    assert!((read_file("tne.txt", &tne, "column = 2").unwrap().pga_m_s2() - 0.3 * G_TO_M_S2).abs() < 0.01);
+    assert!((read_file("tne.txt", &tne, "column = 3").unwrap().pga_m_s2() - 0.6 * G_TO_M_S2).abs() < 0.02);
+    assert!(read_file("tne.txt", &tne, "column = 1").unwrap_err().contains("column = 1 is the time column"));
+    // K-NET: the extension names the component; the duration the sample count; 17 header lines.
+    let ns = std::fs::read_to_string("tests/data/formats/knet/AOM0011801241951.NS").unwrap();
+    assert!(read_file("X.EW", &ns, "").unwrap_err().contains("Dir. N-S is not the component its extension .EW names"));
+    let kik = std::fs::read_to_string("tests/data/formats/kiknet/NGNH311106302345.NS2").unwrap();
+    assert!(read_file("K.NS1", &kik, "").unwrap_err().contains("Dir. 4 is not the component"));
+    let doubled = format!("{ns}{}", ns.lines().skip(17).map(|l| format!("{l}\n")).collect::<String>());
+    assert!(read_file("D.NS", &doubled, "").unwrap_err().contains("is 10200 samples, but the file holds 20400"));
+    let no_memo: String = ns.lines().filter(|l| !l.starts_with("Memo.")).map(|l| format!("{l}\n")).collect();
+    assert!(read_file("M.NS", &no_memo, "").unwrap_err().contains("line 17"));
+    // COSMOS: fewer pts than samples, an interval that contradicts the length, absurd counts.
+    let v1 = std::fs::read_to_string("tests/data/formats/cosmos/Cosmos12TimeSeriesTest.v1").unwrap();
+    assert!(read_file("l.v1", &v1.replace("   7000  acceleration pts", "   6000  acceleration pts"), "")
+        .unwrap_err()
+        .contains("more samples than"));
+    assert!(read_file("d.v1", &v1.replacen("    10.000000    70.000000", "     5.000000    70.000000", 1), "")
+        .unwrap_err()
+        .contains("not the approx 70 secs"));
+    for huge in [" 1000000000000 Real-header values", " 18446744073709551615 Real-header values"] {
+        let err = read_file("h.v1", &v1.replace(" 100 Real-header values", huge), "").unwrap_err();
+        assert!(err.contains("a COSMOS header holds 100"), "{err}");
+    }
+    let wrap = v1.replace("follow on  17 lines", "follow on  18446744073709551610 lines");
+    assert!(read_file("r.v1", &wrap, "").is_err());
+    // ESM: the duration must agree with NDATA × the interval.
+    let esm = std::fs::read_to_string("tests/data/formats/esm/HI.ARS1..HNE.D.20190728.160908.C.ACC.ASC").unwrap();
+    let err = read_file("e.ASC", &esm.replace("SAMPLING_INTERVAL_S: 0.005000", "SAMPLING_INTERVAL_S: 0.010000"), "")
+        .unwrap_err();
+    assert!(err.contains("DURATION_S 95.64 s disagrees"), "{err}");
+}

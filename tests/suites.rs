@@ -292,3 +292,24 @@ fn seismic_spectrum_writes_the_spectra_and_marks_the_periods() {
     let svg = std::fs::read_to_string(out.join("spectrum_psa.svg")).unwrap();
     assert!(svg.contains("T1 = 0.436 s") && svg.contains("T2 = 0.167 s"), "the natural periods are marked");
 }
+
+// Found by an independent red-team pass.
+#[test]
+fn red_team_spectrum_work_hidden_files_and_scale_to_messages() {
+    let dir = common::scratch("suite-rt");
+    let path = dir.join("s.toml");
+    std::fs::write(&path, format!("name = \"sp\"\n{ABSORBER}[[records]]\nfile = \"elcentro\"\n[spectrum]\npoints = 10000\n[analysis]\nmax_steps = 1000\n")).unwrap();
+    let (code, stdout, err) = seismic(&["spectrum", path.to_str().unwrap(), "--out", dir.join("o").to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(err.contains("[spectrum]") && err.contains("max_steps"), "{err}");
+    assert!(stdout.is_empty());
+    std::fs::create_dir_all(dir.join("g")).unwrap();
+    std::fs::write(dir.join("g/a.txt"), "% Acc. in cm/sec^2 and dt=0.005 sec.\n0\n1\n0\n").unwrap();
+    std::fs::write(dir.join("g/.hidden"), "junk").unwrap();
+    let s = Scenario::parse("name = \"h\"\n[[records]]\nfiles = \"g/*\"\n", &dir.join("h.toml")).unwrap();
+    assert_eq!(names(&s), ["a"]);
+    let err =
+        Scenario::parse("name = \"p\"\n[[records]]\nfile = \"kobe\"\nscale_to = { sa_g = 0.4 }\n", Path::new("p.toml"))
+            .unwrap_err();
+    assert!(err.to_string().contains("scale_to: give the period"), "{err}");
+}

@@ -74,8 +74,15 @@ pub fn spectrum_table(r: &SpectrumReport) -> String {
         for v in &rec.psa_at_building_periods_g {
             let _ = write!(s, " {v:>11.4}");
         }
-        let (i, peak) = psa.iter().enumerate().fold((0, 0.0), |m, (i, v)| if *v > m.1 { (i, *v) } else { m });
-        let _ = writeln!(s, " {peak:>11.4} {:>10.4}", rec.spectrum.periods_s[i]);
+        // The peak over the grid and the natural periods (a period between grid points may be higher).
+        let candidates = rec
+            .spectrum
+            .periods_s
+            .iter()
+            .zip(&psa)
+            .chain(r.building_periods_s.iter().zip(&rec.psa_at_building_periods_g));
+        let (at, peak) = candidates.fold((0.0, 0.0), |m, (t, v)| if *v > m.1 { (*t, *v) } else { m });
+        let _ = writeln!(s, " {peak:>11.4} {at:>10.4}");
     }
     s
 }

@@ -15,13 +15,21 @@ pub(super) fn parse(text: &str) -> Result<Raw, String> {
         .ok_or_else(|| "line 1: no \"(Format v.. with N text lines)\": not a COSMOS file".to_string())?;
     let mut at = text_count;
     let (_, int_lines, _) = block_header(line(at)?, at + 1, "Integer-header values")?;
-    at += 1 + int_lines;
+    at = at.checked_add(1 + int_lines).filter(|e| *e < lines.len()).ok_or_else(|| {
+        format!("line {}: {int_lines} integer-header lines are announced but the file ends first", at + 1)
+    })?;
     let (real_count, real_lines, real_format) = block_header(line(at)?, at + 1, "Real-header values")?;
-    let reals = fixed_width(&lines[at + 1..(at + 1 + real_lines).min(lines.len())], real_format, real_count, at + 2)?;
-    at += 1 + real_lines;
+    let real_end = at.checked_add(1 + real_lines).filter(|e| *e <= lines.len()).ok_or_else(|| {
+        format!("line {}: {real_lines} real-header lines are announced but the file ends first", at + 1)
+    })?;
+    let reals = fixed_width(&lines[at + 1..real_end], real_format, real_count, at + 2)?;
+    at = real_end;
     let comments = number_before(line(at)?, "Comment line")
         .ok_or_else(|| format!("line {}: expected \"N Comment line(s) follow\"", at + 1))?;
-    at += 1 + comments;
+    at = at
+        .checked_add(1 + comments)
+        .filter(|e| *e < lines.len())
+        .ok_or_else(|| format!("line {}: {comments} comment lines are announced but the file ends first", at + 1))?;
     let data_header = line(at)?;
     let npts: usize = data_header
         .split_whitespace()
@@ -53,11 +61,32 @@ pub(super) fn parse(text: &str) -> Result<Raw, String> {
         .get(at + 1..at + 1 + rows)
         .ok_or_else(|| format!("the header says {npts} pts but the file ends first"))?;
     let values = fixed_width(data, format, npts, at + 2)?;
+    // What follows the samples is the end of the channel, not more samples.
+    if let Some(next) = lines.get(at + 1 + rows) {
+        if next.split_whitespace().next().is_some_and(|t| t.parse::<f64>().is_ok()) {
+            return Err(format!("line {}: more samples than the header's {npts} pts", at + 2 + rows));
+        }
+    }
     let dt_ms =
         reals.get(61).copied().filter(|v| *v > 0.0).ok_or_else(|| {
             "real header value 62 (the sampling interval in ms) is missing or unspecified".to_string()
         })?;
-    let stated_peak = lines.get(10).and_then(|l| stated_max(l, units));
+    // "approx 70 secs" must agree with pts × the interval.
+    let approx = data_header
+        .split("approx")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|v| v.parse::<f64>().ok());
+    if let Some(secs) = approx {
+        let length = npts as f64 * dt_ms / 1000.0;
+        if (length - secs).abs() > 0.05 * secs + 1.0 {
+            return Err(format!(
+                "line {}: {npts} pts at {dt_ms} ms (real header value 62) last {length} s, not the approx {secs} secs stated",
+                at + 1
+            ));
+        }
+    }
+    let stated_peak = lines.get(10).map(|l| stated_max(l, units)).transpose()?.flatten();
     let station =
         lines.get(4).and_then(|l| l.split("Code:").nth(1)).and_then(|r| r.split_whitespace().next()).map(String::from);
     let component = lines
@@ -87,7 +116,13 @@ fn block_header(line: &str, number: usize, what: &str) -> Result<(usize, usize, 
     let bad =
         || format!("line {number}: expected \"N {what} follow on L lines, Format= (..)\", found {:?}", line.trim());
     let count = number_before(line, what).ok_or_else(bad)?;
+    if count > 10_000 {
+        return Err(format!("line {number}: {count} {what}: a COSMOS header holds 100"));
+    }
     let lines = number_before(line, "lines").ok_or_else(bad)?;
+    if lines > 10_000 {
+        return Err(format!("line {number}: {lines} lines of {what}: a COSMOS header holds 10 to 20"));
+    }
     let format = line.split("Format=").nth(1).and_then(field_format).ok_or_else(bad)?;
     Ok((count, lines, format))
 }
@@ -136,11 +171,14 @@ fn fixed_width(
     Ok(values)
 }
 
-/// `... Max =  -161.962 cm/sec2 at ...` on the 11th text line, in the samples' units.
-fn stated_max(line: &str, units: AccelerationUnits) -> Option<StatedPeak> {
-    let rest = line.split("Max =").nth(1)?;
+/// `... Max =  -161.962 cm/sec2 at ...` on the 11th text line, with its conversion to the
+/// samples' units.
+fn stated_max(line: &str, units: AccelerationUnits) -> Result<Option<StatedPeak>, String> {
+    let Some(rest) = line.split("Max =").nth(1) else { return Ok(None) };
     let mut words = rest.split_whitespace();
-    let value = words.next()?.trim_end_matches(',');
-    let stated_units = words.next().and_then(parse_token)?;
-    (stated_units == units).then(|| StatedPeak { text: value.to_string(), units: units.name(), line: 11 })
+    let Some(value) = words.next().map(|v| v.trim_end_matches(',')) else { return Ok(None) };
+    let Some(stated_units) = words.next().and_then(parse_token) else { return Ok(None) };
+    let mut peak = StatedPeak::same_units(value, stated_units.name(), 11);
+    peak.to_samples = stated_units.to_m_s2() / units.to_m_s2();
+    Ok(Some(peak))
 }

@@ -42,13 +42,18 @@ pub(super) fn parse(text: &str) -> Result<Raw, String> {
     if values.len() != ndata {
         return Err(format!("the header says NDATA = {ndata} but the file holds {} samples", values.len()));
     }
-    let stated_peak = field("PGA_CM/S^2").filter(|(_, v)| !v.is_empty()).map(|(line, v)| StatedPeak {
-        text: v.to_string(),
-        units: "cm/s2",
-        line,
+    let stated_peak = field("PGA_CM/S^2").filter(|(_, v)| !v.is_empty()).map(|(line, v)| {
+        let mut peak = StatedPeak::same_units(v, "cm/s2", line);
+        peak.to_samples = 0.01 / units.to_m_s2();
+        peak
     });
-    if stated_peak.is_some() && units != super::AccelerationUnits::CentimetresPerSecond2 {
-        return Err(format!("line {line}: the samples are in {} but the peak is stated in cm/s^2", units.name()));
+    if let Some((line, d)) = field("DURATION_S").filter(|(_, v)| !v.is_empty()) {
+        let d: f64 = d.parse().map_err(|_| format!("line {line}: DURATION_S {d:?} is not a number"))?;
+        if (ndata as f64 * dt - d).abs() > 1.5 * dt + 1e-9 * d {
+            return Err(format!(
+                "line {line}: DURATION_S {d} s disagrees with NDATA × SAMPLING_INTERVAL_S = {ndata} × {dt} s"
+            ));
+        }
     }
     Ok(Raw {
         units: Some(units),

@@ -38,10 +38,17 @@ pub(super) fn parse(text: &str) -> Result<Raw, String> {
     let (peak_line, peak) = field("Max. Acc. (gal)")?;
     let station = field("Station Code").ok().map(|(_, s)| s.to_string());
     let component = field("Dir.").ok().map(|(_, s)| s.to_string());
-    let duration = field("Duration Time(s)").ok().and_then(|(_, d)| d.parse::<f64>().ok());
-    if let Some(d) = duration {
-        check_count(HEADER_LINES, "Duration Time(s) × Sampling Freq", (d * hz).min(1e18) as usize)?;
+    if !lines[HEADER_LINES - 1].starts_with("Memo.") {
+        return Err(format!(
+            "line {HEADER_LINES}: {:?}: a K-NET header ends with its Memo. line on line {HEADER_LINES} (is a header line missing?)",
+            lines[HEADER_LINES - 1].trim()
+        ));
     }
+    let (duration_line, duration) = field("Duration Time(s)")?;
+    let duration: f64 =
+        duration.parse().map_err(|_| format!("line {duration_line}: duration {duration:?} is not a number"))?;
+    let expected = (duration * hz).round();
+    check_count(duration_line, "Duration Time(s) × Sampling Freq", expected.min(1e18) as usize)?;
     let mut counts = Vec::new();
     for (i, line) in lines.iter().enumerate().skip(HEADER_LINES) {
         for token in line.split_whitespace() {
@@ -51,6 +58,12 @@ pub(super) fn parse(text: &str) -> Result<Raw, String> {
     if counts.is_empty() {
         return Err("no samples after the K-NET header".into());
     }
+    if counts.len() as f64 != expected {
+        return Err(format!(
+            "line {duration_line}: Duration Time(s) {duration} at {hz} Hz is {expected} samples, but the file holds {}",
+            counts.len()
+        ));
+    }
     let mean = counts.iter().sum::<f64>() / counts.len() as f64;
     let values = counts.iter().map(|c| (c - mean) * factor).collect();
     let kik = component.as_deref().is_some_and(|d| d.chars().all(|c| c.is_ascii_digit()));
@@ -59,7 +72,7 @@ pub(super) fn parse(text: &str) -> Result<Raw, String> {
         dt_s: Some(1.0 / hz),
         station,
         component,
-        stated_peak: Some(StatedPeak { text: peak.to_string(), units: "gal", line: peak_line }),
+        stated_peak: Some(StatedPeak::same_units(peak, "gal", peak_line)),
         ..Raw::plain(if kik { "KiK-net" } else { "K-NET" }, values)
     })
 }
@@ -71,4 +84,31 @@ fn scale_factor(text: &str) -> Option<f64> {
     let den: f64 = den.trim().parse().ok()?;
     let f = num / den;
     (f.is_finite() && f > 0.0).then_some(f)
+}
+
+/// Refuses a file whose extension names another component than its `Dir.` line: K-NET `.NS`
+/// `.EW` `.UD` are `N-S` `E-W` `U-D`; KiK-net `.NS1 .EW1 .UD1` (borehole) are 1 2 3 and
+/// `.NS2 .EW2 .UD2` (surface) 4 5 6.
+pub(super) fn check_component(source: &str, direction: Option<&str>) -> Result<(), String> {
+    let Some(ext) = std::path::Path::new(source).extension().map(|e| e.to_string_lossy().to_ascii_uppercase()) else {
+        return Ok(());
+    };
+    let expected = match ext.as_str() {
+        "NS" => "N-S",
+        "EW" => "E-W",
+        "UD" => "U-D",
+        "NS1" => "1",
+        "EW1" => "2",
+        "UD1" => "3",
+        "NS2" => "4",
+        "EW2" => "5",
+        "UD2" => "6",
+        _ => return Ok(()),
+    };
+    match direction {
+        Some(d) if d != expected => Err(format!(
+            "line 13: Dir. {d} is not the component its extension .{ext} names ({expected}): the file is misnamed"
+        )),
+        _ => Ok(()),
+    }
 }

@@ -291,6 +291,9 @@ pub fn parse_record(text: &str, source: &str, options: &ReadOptions) -> Result<G
         _ => columns::parse(text, options, format),
     }
     .map_err(fail)?;
+    if format == RecordFormat::Knet {
+        knet::check_component(source, raw.component.as_deref()).map_err(fail)?;
+    }
     let names = reconcile(
         "units",
         raw.units.map(AccelerationUnits::name),
@@ -403,6 +406,15 @@ struct StatedPeak {
     text: String,
     units: &'static str,
     line: usize,
+    /// Factor from the stated units to the samples' units.
+    to_samples: f64,
+}
+
+impl StatedPeak {
+    /// A peak stated as `text` in `units` on `line`, in the samples' own units.
+    fn same_units(text: &str, units: &'static str, line: usize) -> Self {
+        Self { text: text.to_string(), units, line, to_samples: 1.0 }
+    }
 }
 
 impl StatedPeak {
@@ -415,7 +427,8 @@ impl StatedPeak {
             .map_err(|_| format!("line {}: stated peak {:?} is not a number", self.line, self.text))?;
         let decimals = self.text.split_once('.').map_or(0, |(_, d)| d.chars().take_while(char::is_ascii_digit).count());
         let tolerance = 0.5 * 10f64.powi(-(decimals as i32)) + 1e-6 * stated.abs();
-        let peak = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        // In the stated units.
+        let peak = values.iter().fold(0.0f64, |m, v| m.max(v.abs())) / self.to_samples;
         if (peak - stated.abs()).abs() > tolerance {
             return Err(format!(
                 "line {}: the file states a peak of {} {} but its samples peak at {} {}: the file is damaged or misread",
