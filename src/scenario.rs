@@ -486,7 +486,7 @@ struct RawRecord {
     files: Option<String>,
     components: Option<Vec<String>>,
     columns: Option<Vec<usize>>,
-    format: Option<FormatName>,
+    format: Option<RecordFormat>,
     column: Option<usize>,
     units: Option<String>,
     dt_s: Option<f64>,
@@ -644,17 +644,6 @@ pub struct ScaleTo {
     pub period: SpectralPeriod,
 }
 
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-enum FormatName {
-    Auto,
-    At2,
-    Columns,
-    TimeValue,
-    Knet,
-    Esm,
-    Cosmos,
-}
 
 fn one() -> f64 {
     1.0
@@ -1356,15 +1345,7 @@ fn record(
     if r.column == Some(0) {
         return Err("column = 0: columns are counted from 1".into());
     }
-    let format = match r.format.unwrap_or(FormatName::Auto) {
-        FormatName::Auto => RecordFormat::Auto,
-        FormatName::At2 => RecordFormat::At2,
-        FormatName::Columns => RecordFormat::Columns,
-        FormatName::TimeValue => RecordFormat::TimeValue,
-        FormatName::Knet => RecordFormat::Knet,
-        FormatName::Esm => RecordFormat::Esm,
-        FormatName::Cosmos => RecordFormat::Cosmos,
-    };
+    let format = r.format.unwrap_or(RecordFormat::Auto);
     let column = r.column.or(builtin.map(|b| b.column));
     let name = r.name.unwrap_or_else(|| default_record_name(&file));
     check_name("name", &name)?;

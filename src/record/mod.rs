@@ -79,8 +79,9 @@ impl AccelerationUnits {
     }
 }
 
-/// How a record file is laid out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a record file is laid out (as written in scenarios: `"auto"`, `"at2"`, `"knet"`, ...).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum RecordFormat {
     /// Recognised from the file: an agency format by its header, else columns, with a time
     /// column when a header (or a comment header) names one; refused when it could be read two ways.
@@ -97,21 +98,6 @@ pub enum RecordFormat {
     Esm,
     /// COSMOS V1 / V2: text, integer and real headers, comments, fixed-width samples.
     Cosmos,
-}
-
-impl RecordFormat {
-    /// The name as written in scenarios.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Auto => "auto",
-            Self::At2 => "at2",
-            Self::Columns => "columns",
-            Self::TimeValue => "time-value",
-            Self::Knet => "knet",
-            Self::Esm => "esm",
-            Self::Cosmos => "cosmos",
-        }
-    }
 }
 
 /// What the reader needs beyond the file itself.
