@@ -70,8 +70,8 @@ pub struct Ensemble {
 pub struct Statistics {
     /// Mean.
     pub mean: f64,
-    /// Sample standard deviation (n − 1; 0 for one value).
-    pub std: f64,
+    /// Sample standard deviation (n − 1; None for one value).
+    pub std: Option<f64>,
     /// 84th percentile.
     pub p84: f64,
 }
@@ -80,13 +80,13 @@ pub struct Statistics {
 pub fn statistics(values: &[f64]) -> Statistics {
     let n = values.len() as f64;
     let mean = values.iter().sum::<f64>() / n;
-    let var = if values.len() > 1 { values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
+    let var = (values.len() > 1).then(|| values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0));
     let mut sorted = values.to_vec();
     sorted.sort_by(f64::total_cmp);
     let at = 0.84 * (n - 1.0);
     let (lo, frac) = (at.floor() as usize, at - at.floor());
     let p84 = sorted[lo] + frac * (sorted[(lo + 1).min(sorted.len() - 1)] - sorted[lo]);
-    Statistics { mean, std: var.sqrt(), p84 }
+    Statistics { mean, std: var.map(f64::sqrt), p84 }
 }
 
 fn ensembles(specs: &[RecordSpec]) -> Vec<Ensemble> {
@@ -655,7 +655,27 @@ fn preview_structure(scenario: &Scenario) -> Result<Structure> {
 /// record with and without the absorbers (at least three steps' worth each when the step error
 /// is estimated: h and h/2).
 pub fn check_work(scenario: &Scenario, records: &[GroundMotion], runs: f64) -> Result<()> {
-    if runs <= 0.0 {
+    let sizes: Vec<(usize, f64)> = records.iter().map(|g| (g.samples_m_s2().len(), g.dt_s())).collect();
+    check_work_of(scenario, &sizes, runs)
+}
+
+/// [`check_work`] before the generated records exist: one run of each, from their keys alone
+/// (so that a generator too large to analyse is refused before it allocates anything).
+pub fn check_generated(scenario: &Scenario) -> Result<()> {
+    let sizes: Vec<(usize, f64)> = scenario
+        .records
+        .iter()
+        .filter_map(|r| match &r.source {
+            RecordSource::Generated(g, _) => Some((g.samples(), g.dt_s)),
+            _ => None,
+        })
+        .collect();
+    check_work_of(scenario, &sizes, 1.0).map_err(|e| in_scenario(scenario, e))
+}
+
+/// [`check_work`] on records of (samples, sample step in s).
+fn check_work_of(scenario: &Scenario, records: &[(usize, f64)], runs: f64) -> Result<()> {
+    if runs <= 0.0 || records.is_empty() {
         return Ok(());
     }
     let a = &scenario.analysis;
@@ -667,9 +687,9 @@ pub fn check_work(scenario: &Scenario, records: &[GroundMotion], runs: f64) -> R
         (true, None) => 15.0,
     };
     let target_s = a.step_s.unwrap_or_else(|| shortest_period_s(&structure) / STEPS_PER_SHORTEST_PERIOD);
-    let per_interval = |g: &GroundMotion| (g.dt_s() / target_s * (1.0 - 1e-9)).ceil().max(1.0);
+    let per_interval = |dt_s: f64| (dt_s / target_s * (1.0 - 1e-9)).ceil().max(1.0);
     let total: f64 =
-        records.iter().map(|g| (g.samples_m_s2().len() - 1) as f64 * per_interval(g) * 2.0 * factor * runs).sum();
+        records.iter().map(|&(n, dt)| (n.saturating_sub(1)) as f64 * per_interval(dt) * 2.0 * factor * runs).sum();
     if total.is_finite() && total <= a.max_steps {
         return Ok(());
     }

@@ -110,21 +110,39 @@ impl Generator {
         }
     }
 
-    /// The target one-sided PSD of the stationary noise at `f_hz`, (m/s²)²/Hz (for `PgaG`, of
-    /// unit S0: the realisations are rescaled afterwards).
-    pub fn psd(&self, f_hz: f64) -> f64 {
+    /// The frequency bins a realisation is synthesised on: spacing Δf = 1/(N dt), from Δf to
+    /// below the Nyquist frequency (the mean and the Nyquist bin carry nothing).
+    fn bins(&self) -> (usize, f64) {
+        let n = self.samples();
+        ((n - 1) / 2, 1.0 / (n as f64 * self.dt_s))
+    }
+
+    /// The factor from the shape to the one-sided PSD: 4π S0, or for `Rms` whatever makes
+    /// Σ G(f_k) Δf over the synthesised bins rms² (so each realisation's expected mean square is
+    /// exactly rms², however narrow or peaked the spectrum).
+    fn scale(&self) -> f64 {
         match self.intensity {
-            Intensity::S0(s0) => 4.0 * std::f64::consts::PI * s0 * self.shape_at(f_hz),
-            Intensity::PgaG(_) => 4.0 * std::f64::consts::PI * self.shape_at(f_hz),
+            Intensity::S0(s0) => 4.0 * std::f64::consts::PI * s0,
+            Intensity::PgaG(_) => 4.0 * std::f64::consts::PI,
             Intensity::Rms(rms) => {
-                // Normalised so that ∫ G df over the realisable band (0 to Nyquist) is rms².
-                let nyquist = 0.5 / self.dt_s;
-                let n = 20_000;
-                let df = nyquist / n as f64;
-                let area: f64 = (0..n).map(|k| self.shape_at((k as f64 + 0.5) * df) * df).sum();
-                rms * rms * self.shape_at(f_hz) / area
+                let (count, df) = self.bins();
+                let area: f64 = (1..=count).map(|k| self.shape_at(k as f64 * df) * df).sum();
+                rms * rms / area
             }
         }
+    }
+
+    /// The target one-sided PSD of the stationary noise (before the envelope) at `f_hz`,
+    /// (m/s²)²/Hz; for `PgaG`, of unit S0 (the realisations are rescaled afterwards).
+    pub fn psd(&self, f_hz: f64) -> f64 {
+        self.scale() * self.shape_at(f_hz)
+    }
+
+    /// The power the synthesised bins carry relative to the shape's: zero when no bin lies in
+    /// the spectrum (a band narrower than 1/duration).
+    pub fn bins_with_power(&self) -> usize {
+        let (count, df) = self.bins();
+        (1..=count).filter(|&k| self.shape_at(k as f64 * df) > 0.0).count()
     }
 
     /// The envelope at `t_s`.
@@ -162,12 +180,13 @@ impl Generator {
         let mut spectrum = inverse.make_input_vec();
         let df = 1.0 / (n as f64 * self.dt_s);
         let last = spectrum.len() - 1;
+        let scale = self.scale();
         for (bin, x) in spectrum.iter_mut().enumerate() {
             // Independent Gaussian coefficients, E|X_k|² = G(f_k) Δf / 2 (the inverse FFT is not
             // normalised; the conjugate half doubles the power): E[x²] = Σ G Δf.
             let (re, im): (f64, f64) = (StandardNormal.sample(&mut rng), StandardNormal.sample(&mut rng));
             let edge = bin == 0 || (bin == last && n % 2 == 0);
-            let sigma = if edge { 0.0 } else { (self.psd(bin as f64 * df) * df / 4.0).sqrt() };
+            let sigma = if edge { 0.0 } else { (scale * self.shape_at(bin as f64 * df) * df / 4.0).sqrt() };
             *x = realfft::num_complex::Complex::new(sigma * re, sigma * im);
         }
         let mut samples = inverse.make_output_vec();
@@ -184,7 +203,7 @@ impl Generator {
         }
         let meta = RecordMeta {
             format: "generated".into(),
-            component: Some(format!("realisation {} of seed {}", k + 1, self.seed)),
+            component: Some(format!("realisation {}", k + 1)),
             units: "m/s2".into(),
             ..RecordMeta::default()
         };

@@ -111,6 +111,8 @@ pub struct Identification {
     pub residual_fitted: f64,
     /// Welch segments averaged.
     pub segments: usize,
+    /// What makes the fit doubtful (low coherence, a poor fit, implausible values), in words.
+    pub warnings: Vec<String>,
 }
 
 /// Reads a measurement file: a CSV (or whitespace) table with a header naming the columns.
@@ -118,28 +120,44 @@ pub fn read_measurement(path: &std::path::Path, s: &Settings) -> Result<Measurem
     let shown = path.display().to_string();
     let fail = |m: String| Error::Record { source_name: shown.clone(), message: m };
     let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(fail)?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut lines =
         text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with(['#', '%']));
-    let (_, header) = lines.next().ok_or_else(|| fail("the file is empty".into()))?;
+    let (header_line, header) = lines.next().ok_or_else(|| fail("the file is empty".into()))?;
     let split = |l: &str| -> Vec<String> {
-        if l.contains(',') {
+        let fields: Vec<String> = if l.contains(',') {
             l.split(',').map(|x| x.trim().to_string()).collect()
         } else {
             l.split_whitespace().map(String::from).collect()
-        }
+        };
+        fields.into_iter().map(|f| f.trim_matches('"').to_string()).collect()
     };
     let names = split(header);
+    if let Some(d) = names.iter().enumerate().find(|(i, n)| names[..*i].contains(n)).map(|(_, n)| n) {
+        return Err(fail(format!("line {}: two columns are named {d:?}", header_line + 1)));
+    }
     let index = |name: &str| {
         names.iter().position(|n| n == name).ok_or_else(|| {
-            fail(format!("line 1: no column {name:?} (the header has {names:?}); set [identify] columns"))
+            fail(format!(
+                "line {}: no column {name:?} (the header has {names:?}); set [identify] columns",
+                header_line + 1
+            ))
         })
     };
     let idx = [index(&s.columns[0])?, index(&s.columns[1])?, index(&s.columns[2])?];
     let (mut t, mut base, mut floor) = (Vec::new(), Vec::new(), Vec::new());
     for (i, line) in lines {
         let fields = split(line);
+        if fields.len() != names.len() {
+            return Err(fail(format!(
+                "line {}: {} values under a header of {} names",
+                i + 1,
+                fields.len(),
+                names.len()
+            )));
+        }
         let get = |k: usize| -> std::result::Result<f64, String> {
-            let token = fields.get(idx[k]).ok_or_else(|| format!("line {}: no column {}", i + 1, idx[k] + 1))?;
+            let token = &fields[idx[k]];
             let v: f64 = token.parse().map_err(|_| format!("line {}: {token:?} is not a number", i + 1))?;
             if v.is_finite() {
                 Ok(v)
@@ -278,14 +296,34 @@ pub fn identify(scenario: &Scenario, s: &Settings, m: &Measurement) -> Result<Id
             s.band_hz.1, s.lowpass_hz
         )));
     }
-    let segment = (s.segment_s / m.dt_s).round() as usize;
-    if m.base_m_s2.len() < segment || segment < 16 {
+    if s.lowpass_hz < s.band_hz.1 {
+        return Err(fail(format!(
+            "lowpass_hz = {} cuts into the fit band ({}-{} Hz): give a cutoff above the band",
+            crate::numbers::show(s.lowpass_hz),
+            s.band_hz.0,
+            s.band_hz.1
+        )));
+    }
+    let segment_f = s.segment_s / m.dt_s;
+    if segment_f < 64.0 {
+        return Err(fail(format!(
+            "segment_s = {} s holds {} samples at the measurement's {} s step: give a segment of 64 samples or more",
+            crate::numbers::show(s.segment_s),
+            segment_f.floor(),
+            crate::numbers::show(m.dt_s)
+        )));
+    }
+    if segment_f > m.base_m_s2.len() as f64 {
         return Err(fail(format!(
             "the measurement holds {} samples ({:.1} s), less than one {} s segment (segment_s)",
             m.base_m_s2.len(),
             m.base_m_s2.len() as f64 * m.dt_s,
-            s.segment_s
+            crate::numbers::show(s.segment_s)
         )));
+    }
+    let segment = segment_f.round() as usize;
+    if m.floor_m_s2.iter().all(|v| *v == m.floor_m_s2[0]) {
+        return Err(fail("the floor signal is constant: it carries no response to estimate".into()));
     }
     let base = crate::signal::lowpass_zero_phase(&m.base_m_s2, m.dt_s, s.lowpass_hz, s.filter_order).map_err(fail)?;
     let floor = crate::signal::lowpass_zero_phase(&m.floor_m_s2, m.dt_s, s.lowpass_hz, s.filter_order).map_err(fail)?;
@@ -325,7 +363,10 @@ pub fn identify(scenario: &Scenario, s: &Settings, m: &Measurement) -> Result<Id
     let r0 = fit.residuals_at(&x0).ok_or_else(|| fail("the initial model has no finite response".into()))?;
     let (fit, report) = LevenbergMarquardt::new().minimize(fit);
     if !report.termination.was_successful() {
-        return Err(fail(format!("the fit did not converge ({:?})", report.termination)));
+        return Err(fail(format!(
+            "the fit did not converge ({:?}): the model loses its response near these parameters; fit fewer, or widen band_hz",
+            report.termination
+        )));
     }
     let x = fit.x.clone();
     let r = fit.residuals_at(&x).ok_or_else(|| fail("the fitted model has no finite response".into()))?;
@@ -362,7 +403,31 @@ pub fn identify(scenario: &Scenario, s: &Settings, m: &Measurement) -> Result<Id
         })
         .collect();
     let rms = |v: &DVector<f64>| (v.norm_squared() / v.len() as f64).sqrt();
+    let mut warnings = Vec::new();
+    let coherence = in_band.iter().map(|&k| est.coherence[k]).sum::<f64>() / in_band.len() as f64;
+    if coherence < 0.5 {
+        warnings.push(format!(
+            "the mean coherence over the band is {coherence:.2}: the floor signal is mostly noise or not the base's response; the fit means little"
+        ));
+    }
+    if rms(&r) > 0.2 {
+        warnings.push(format!(
+            "the fitted model misses the measurement by {:.2} in log amplitude (RMS): check the columns, units and floor",
+            rms(&r)
+        ));
+    }
+    for (i, (p, v)) in s.fit.iter().zip(&fitted_values).enumerate() {
+        let se = v * cov[(i, i)].max(0.0).sqrt();
+        if matches!(p, Parameter::AbsorberDamping(_) | Parameter::BuildingDamping(_)) && *v > 1.0 {
+            warnings.push(format!("{} = {v:.3} is past critical damping: implausible", p.name()));
+        }
+        if se > 0.5 * v {
+            warnings
+                .push(format!("{} = {v:.4} is not determined by the measurement (standard error {se:.4})", p.name()));
+        }
+    }
     Ok(Identification {
+        warnings,
         settings: s.clone(),
         model_initial: model.curve(s.floor, &est.frequencies_hz)?,
         model_fitted: fitted_model.curve(s.floor, &est.frequencies_hz)?,

@@ -38,6 +38,7 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
     let scenario = Scenario::load(&path)?.with_record_files(extra)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("output").join(&scenario.name));
     // Every input is read and checked before the folder is locked and any work starts.
+    seismic::app::check_generated(&scenario)?;
     let records = seismic::app::load_records(&scenario)?;
     let mut inputs = input_files(&scenario);
     match &command {
@@ -110,7 +111,11 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
             let mut folder = OutputDir::open(&dir, &inputs)?;
             let id = seismic::identify::identify(&scenario, &scenario.identify, &m)?;
             say(&seismic::output::identify_table(&id));
-            seismic::output::write_identify(&id, &mut folder)?
+            let files = seismic::output::write_identify(&id, &mut folder)?;
+            for w in &id.warnings {
+                eprintln!("seismic: warning: identify: {w}");
+            }
+            files
         }
         cli::Command::Spectrum { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;

@@ -63,7 +63,13 @@ pub fn run_warnings(
     let mut out = Vec::new();
     let samples = ground.samples_m_s2();
     let pga = ground.pga_m_s2();
-    for (end, value) in [("start", samples[0]), ("end", samples[samples.len() - 1])] {
+    // Stationary generated noise neither starts nor ends at rest by design.
+    let ends: &[(&str, f64)] = if ground.meta().format == "generated" {
+        &[]
+    } else {
+        &[("start", samples[0]), ("end", samples[samples.len() - 1])]
+    };
+    for &(end, value) in ends {
         if value.abs() > MAX_END_FRACTION * pga {
             out.push(format!(
                 "the record does not {end} near zero ({value:.4} m/s2, {:.0} % of its peak): is it cut from a longer record?",

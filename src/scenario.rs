@@ -173,7 +173,7 @@ fn identify_settings(
     if !(2..=8).contains(&filter_order) || filter_order % 2 == 1 {
         return Err(format!("filter_order = {filter_order}: give 2, 4, 6 or 8"));
     }
-    let segment_s = raw.segment_s.unwrap_or(20.0);
+    let segment_s = raw.segment_s.unwrap_or(60.0);
     positive("segment_s", segment_s)?;
     let overlap = raw.overlap.unwrap_or(0.5);
     if !(0.0..0.95).contains(&overlap) {
@@ -511,8 +511,7 @@ struct RawGenerator {
     pga_g: Option<f64>,
     duration_s: f64,
     dt_s: f64,
-    #[serde(default)]
-    seed: u64,
+    seed: Option<u64>,
     envelope: Option<RawEnvelope>,
 }
 
@@ -540,11 +539,39 @@ enum EnvelopeKind {
     SaragoniHart,
 }
 
+/// Most samples of one generated record's realisations together (1.6 GB).
+pub const MAX_GENERATED_SAMPLES: usize = 200_000_000;
 /// Most realisations of one generated record.
 pub const MAX_REALISATIONS: usize = 1_000;
 
-fn generator(g: &RawGenerator) -> std::result::Result<crate::generate::Generator, String> {
+/// The default seed of a generated record: from its name, so that two records of one scenario
+/// never share their random numbers.
+fn seed_of(name: &str) -> u64 {
+    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
+}
+
+fn generator(g: &RawGenerator, name: &str) -> std::result::Result<crate::generate::Generator, String> {
     use crate::generate::{Envelope, Generator, Intensity, Shape};
+    let kind = match g.kind {
+        GeneratorKind::WhiteNoise => "white-noise",
+        GeneratorKind::KanaiTajimi => "kanai-tajimi",
+        GeneratorKind::CloughPenzien => "clough-penzien",
+    };
+    let applies: &[&str] = match g.kind {
+        GeneratorKind::WhiteNoise => &["band_hz"],
+        GeneratorKind::KanaiTajimi => &["fg_hz", "zeta_g"],
+        GeneratorKind::CloughPenzien => &["fg_hz", "zeta_g", "ff_hz", "zeta_f"],
+    };
+    let given = [
+        ("band_hz", g.band_hz.is_some()),
+        ("fg_hz", g.fg_hz.is_some()),
+        ("zeta_g", g.zeta_g.is_some()),
+        ("ff_hz", g.ff_hz.is_some()),
+        ("zeta_f", g.zeta_f.is_some()),
+    ];
+    if let Some((key, _)) = given.iter().find(|(k, set)| *set && !applies.contains(k)) {
+        return Err(format!("generator.{key} does not apply to kind = \"{kind}\""));
+    }
     positive("generator.duration_s", g.duration_s)?;
     positive("generator.dt_s", g.dt_s)?;
     let samples = g.duration_s / g.dt_s;
@@ -556,7 +583,7 @@ fn generator(g: &RawGenerator) -> std::result::Result<crate::generate::Generator
         ));
     }
     let nyquist = 0.5 / g.dt_s;
-    let need = |key: &str, v: Option<f64>| v.ok_or_else(|| format!("generator: kind {:?} needs {key}", g.kind));
+    let need = |key: &str, v: Option<f64>| v.ok_or_else(|| format!("generator: kind = \"{kind}\" needs {key}"));
     let shape = match g.kind {
         GeneratorKind::WhiteNoise => {
             let [lo, hi] = g.band_hz.ok_or("generator: white-noise needs band_hz = [low, high]")?;
@@ -584,37 +611,74 @@ fn generator(g: &RawGenerator) -> std::result::Result<crate::generate::Generator
     }
     let intensity = match (g.rms_m_s2, g.s0, g.pga_g) {
         (Some(r), None, None) => {
-            positive("generator.rms_m_s2", r)?;
+            in_range("generator.rms_m_s2", r, 1e-9, 100.0)?;
             Intensity::Rms(r)
         }
         (None, Some(s0), None) => {
-            positive("generator.s0", s0)?;
+            in_range("generator.s0", s0, 1e-20, 100.0)?;
             Intensity::S0(s0)
         }
         (None, None, Some(p)) => {
-            positive("generator.pga_g", p)?;
+            in_range("generator.pga_g", p, 1e-9, 10.0)?;
             Intensity::PgaG(p)
         }
         _ => return Err("generator: give one of rms_m_s2, s0 or pga_g".into()),
     };
     let envelope = match &g.envelope {
         None => Envelope::None,
+        Some(e) if e.kind != EnvelopeKind::Trapezoid && (e.rise_s.is_some() || e.hold_s.is_some()) => {
+            return Err("generator.envelope: rise_s and hold_s go with kind = \"trapezoid\"".into())
+        }
         Some(e) => match e.kind {
             EnvelopeKind::None => Envelope::None,
             EnvelopeKind::SaragoniHart => Envelope::SaragoniHart,
             EnvelopeKind::Trapezoid => {
                 let (rise, hold) = (e.rise_s.unwrap_or(0.1 * g.duration_s), e.hold_s.unwrap_or(0.5 * g.duration_s));
-                if !(rise > 0.0 && hold >= 0.0 && rise + hold < g.duration_s) {
+                if !(rise > 0.0) {
+                    return Err(format!("generator.envelope.rise_s = {} must be positive", crate::numbers::show(rise)));
+                }
+                if !(hold >= 0.0) {
                     return Err(format!(
-                        "generator.envelope: rise_s + hold_s = {} must be below duration_s",
-                        rise + hold
+                        "generator.envelope.hold_s = {} must be zero or positive",
+                        crate::numbers::show(hold)
+                    ));
+                }
+                if rise + hold >= g.duration_s {
+                    return Err(format!(
+                        "generator.envelope: rise_s + hold_s = {} must be below duration_s = {}",
+                        crate::numbers::show(rise + hold),
+                        crate::numbers::show(g.duration_s)
                     ));
                 }
                 Envelope::Trapezoid { rise_s: rise, hold_s: hold }
             }
         },
     };
-    Ok(Generator { shape, intensity, envelope, duration_s: g.duration_s, dt_s: g.dt_s, seed: g.seed })
+    let gen = Generator {
+        shape,
+        intensity,
+        envelope,
+        duration_s: g.duration_s,
+        dt_s: g.dt_s,
+        seed: g.seed.unwrap_or_else(|| seed_of(name)),
+    };
+    if gen.bins_with_power() == 0 {
+        return Err(format!(
+            "generator: no frequency of a {} s record (spacing {} Hz) lies in the spectrum: widen band_hz or lengthen duration_s",
+            crate::numbers::show(g.duration_s),
+            crate::numbers::show(1.0 / g.duration_s)
+        ));
+    }
+    Ok(gen)
+}
+
+/// Refuses `v` outside [lo, hi].
+fn in_range(key: &str, v: f64, lo: f64, hi: f64) -> std::result::Result<(), String> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(())
+    } else {
+        Err(format!("{key} = {} must lie in [{lo:e}, {hi}]", crate::numbers::show(v)))
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -643,7 +707,6 @@ pub struct ScaleTo {
     /// Where.
     pub period: SpectralPeriod,
 }
-
 
 fn one() -> f64 {
     1.0
@@ -1260,14 +1323,20 @@ fn generated(r: &RawRecord, g: &RawGenerator) -> std::result::Result<Vec<RecordS
     if !(r.scale.is_finite() && r.scale > 0.0) {
         return Err(format!("scale = {} must be positive", crate::numbers::show(r.scale)));
     }
-    let gen = generator(g)?;
     let name = r.name.clone().unwrap_or_else(|| "generated".into());
     check_name("name", &name)?;
+    let gen = generator(g, &name)?;
     let count = r.realisations.unwrap_or(1);
     if count == 0 {
         return Err("realisations = 0 gives no record".into());
     }
     at_most("realisations", count, MAX_REALISATIONS)?;
+    if gen.samples().saturating_mul(count) > MAX_GENERATED_SAMPLES {
+        return Err(format!(
+            "{count} realisations of {} samples are above the limit of {MAX_GENERATED_SAMPLES} generated samples (memory): give fewer, shorter or coarser",
+            gen.samples()
+        ));
+    }
     let spec = |k: usize, name: String, of: Option<String>| RecordSpec {
         name,
         component_of: None,

@@ -296,14 +296,26 @@ fn bad_measurements_are_refused_with_nothing_written() {
         .map(|i| format!("{},{},{}\n", i as f64 * 0.005 + if i == 2000 { 0.002 } else { 0.0 }, 0.1, 0.2))
         .collect();
     let cases = [
-        ("short", format!("{header}{}", noise(500, 0.005)), "less than one 20 s segment"),
+        ("short", format!("{header}{}", noise(500, 0.005)), "less than one 60 s segment"),
         ("uneven", format!("{header}{uneven}"), "not evenly spaced"),
         ("nan", format!("{header}0,0,0\n0.005,nan,0\n"), "line 3: \"nan\" is not a finite number"),
         (
             "silent",
-            format!("{header}{}", (0..8000).map(|i| format!("{},0,0\n", i as f64 * 0.005)).collect::<String>()),
+            format!(
+                "{header}{}",
+                (0..20000).map(|i| format!("{},0,{}\n", i as f64 * 0.005, (i % 7) as f64 - 3.0)).collect::<String>()
+            ),
             "no energy",
         ),
+        (
+            "constant",
+            format!(
+                "{header}{}",
+                (0..20000).map(|i| format!("{},{},0\n", i as f64 * 0.005, (i % 7) as f64 - 3.0)).collect::<String>()
+            ),
+            "the floor signal is constant",
+        ),
+        ("cut-row", format!("{header}0,0,0\n0.005,1\n"), "line 3: 2 values under a header of 3 names"),
         ("nyquist", format!("{header}{}", noise(12000, 0.05)), "Nyquist"),
     ];
     for (label, text, expected) in cases {
@@ -316,4 +328,111 @@ fn bad_measurements_are_refused_with_nothing_written() {
         assert!(err.contains(expected), "{label}: {err}");
         assert!(!out.exists(), "{label}: output written");
     }
+}
+
+// Found by an independent red-team pass of the generators and identify.
+#[test]
+fn red_team_generators_meet_their_rms_and_refuse_what_does_not_apply() {
+    // Narrow and peaked spectra: the expected mean square is rms² over the synthesised bins.
+    for (generator, realisations) in [
+        ("{ kind = \"white-noise\", band_hz = [0.5, 0.55], rms_m_s2 = 0.5, duration_s = 19.995, dt_s = 0.005 }", 400),
+        ("{ kind = \"clough-penzien\", fg_hz = 2.5, zeta_g = 0.6, ff_hz = 0.25, zeta_f = 0.02, rms_m_s2 = 1.0, duration_s = 20.0, dt_s = 0.01 }", 1000),
+    ] {
+        let text = format!("name = \"g\"\n[[records]]\nname = \"n\"\ngenerator = {generator}\nrealisations = {realisations}\n");
+        let records = seismic::app::load_records(&Scenario::parse(&text, Path::new("g.toml")).unwrap()).unwrap();
+        let ms: f64 = records.iter().map(|r| r.samples_m_s2().iter().map(|v| v * v).sum::<f64>() / r.samples_m_s2().len() as f64).sum::<f64>() / records.len() as f64;
+        let target = if generator.contains("0.55") { 0.25 } else { 1.0 };
+        println!("{generator}: mean square {ms:.4} (target {target})");
+        assert!((ms / target - 1.0).abs() < 0.12, "{generator}: {ms}");
+    }
+    let refused = [
+        ("{ kind = \"kanai-tajimi\", fg_hz = 2.5, zeta_g = 0.6, band_hz = [0.5, 1.0], s0 = 0.001, duration_s = 20.0, dt_s = 0.01 }", "generator.band_hz does not apply to kind = \"kanai-tajimi\""),
+        ("{ kind = \"white-noise\", band_hz = [0.5, 10.0], fg_hz = 2.0, rms_m_s2 = 0.5, duration_s = 20.0, dt_s = 0.01 }", "generator.fg_hz does not apply"),
+        ("{ kind = \"white-noise\", band_hz = [0.5, 10.0], rms_m_s2 = 0.5, duration_s = 20.0, dt_s = 0.01, envelope = { kind = \"saragoni-hart\", rise_s = 2.0 } }", "rise_s and hold_s go with kind = \"trapezoid\""),
+        ("{ kind = \"white-noise\", band_hz = [2.0001, 2.0002], rms_m_s2 = 0.5, duration_s = 20.0, dt_s = 0.01 }", "no frequency of a 20 s record"),
+        ("{ kind = \"white-noise\", band_hz = [0.5, 10.0], rms_m_s2 = 1e300, duration_s = 20.0, dt_s = 0.01 }", "generator.rms_m_s2 = 1e300 must lie in"),
+        ("{ kind = \"kanai-tajimi\", fg_hz = 2.5, s0 = 0.001, duration_s = 20.0, dt_s = 0.01 }", "kind = \"kanai-tajimi\" needs zeta_g"),
+    ];
+    for (generator, expected) in refused {
+        let text = format!("name = \"g\"\n[[records]]\nname = \"n\"\ngenerator = {generator}\n");
+        let err = Scenario::parse(&text, Path::new("g.toml")).unwrap_err().to_string();
+        assert!(err.contains(expected), "{err}");
+    }
+    // Two records without a seed do not share their random numbers.
+    let text = "name = \"g\"\n[[records]]\nname = \"a\"\ngenerator = { kind = \"white-noise\", band_hz = [0.5, 10.0], rms_m_s2 = 0.5, duration_s = 60.0, dt_s = 0.01 }\n[[records]]\nname = \"b\"\ngenerator = { kind = \"white-noise\", band_hz = [0.5, 10.0], rms_m_s2 = 0.5, duration_s = 60.0, dt_s = 0.01 }\n";
+    let r = seismic::app::load_records(&Scenario::parse(text, Path::new("g.toml")).unwrap()).unwrap();
+    let (a, b) = (r[0].samples_m_s2(), r[1].samples_m_s2());
+    let corr = a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>()
+        / (a.iter().map(|x| x * x).sum::<f64>() * b.iter().map(|y| y * y).sum::<f64>()).sqrt();
+    assert!(corr.abs() < 0.1, "{corr}");
+}
+
+#[test]
+fn red_team_oversized_generators_are_refused_before_they_are_made() {
+    let dir = common::scratch("exp-rt-big");
+    let path = dir.join("big.toml");
+    std::fs::write(&path, format!("name = \"big\"\n{PAPER_ABSORBERS}[[records]]\nname = \"n\"\ngenerator = {{ kind = \"white-noise\", band_hz = [0.5, 20.0], rms_m_s2 = 0.5, duration_s = 20000.0, dt_s = 0.005 }}\nrealisations = 100\n")).unwrap();
+    let (code, stdout, err) = seismic(&["run", s(&path), "--out", s(&dir.join("o"))]);
+    assert_ne!(code, 0);
+    assert!(err.contains("above the limit of 200000000 generated samples") || err.contains("max_steps"), "{err}");
+    assert!(stdout.is_empty());
+    std::fs::write(&path, format!("name = \"big\"\n{PAPER_ABSORBERS}[[records]]\nname = \"n\"\ngenerator = {{ kind = \"white-noise\", band_hz = [0.5, 20.0], rms_m_s2 = 0.5, duration_s = 200000.0, dt_s = 0.005 }}\nrealisations = 3\n")).unwrap();
+    let (code, _, err) = seismic(&["run", s(&path), "--out", s(&dir.join("o"))]);
+    assert_ne!(code, 0);
+    assert!(err.contains("max_steps"), "{err}");
+    // One realisation has no standard deviation; stationary noise does not warn of its ends.
+    std::fs::write(&path, format!("name = \"one\"\n{PAPER_ABSORBERS}[[records]]\nname = \"n\"\ngenerator = {{ kind = \"white-noise\", band_hz = [0.5, 20.0], rms_m_s2 = 0.1, duration_s = 30.0, dt_s = 0.005 }}\nrealisations = 1\n[analysis]\nerror_estimate = false\n")).unwrap();
+    let (code, _, err) = seismic(&["run", s(&path), "--out", s(&dir.join("o1"))]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("near zero"), "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("o1/summary.json")).unwrap()).unwrap();
+    assert!(v["ensembles"][0]["J1"]["std"].is_null());
+}
+
+#[test]
+fn red_team_identify_refuses_or_warns_on_garbage() {
+    let dir = common::scratch("exp-rt-garbage");
+    let measured = simulate(&dir, &format!("name = \"rig\"\n{}{TABLE}", rig_absorbers(0.07)), 0.03);
+    let fit = dir.join("fit.toml");
+    let write_fit = |extra: &str| {
+        std::fs::write(
+            &fit,
+            format!("name = \"fit\"\n{PAPER_ABSORBERS}[[records]]\nfile = \"kobe\"\n[identify]\n{extra}"),
+        )
+        .unwrap()
+    };
+    write_fit("lowpass_hz = 1e-6\n");
+    let (code, _, err) = seismic(&["identify", s(&fit), "--measured", s(&measured), "--out", s(&dir.join("a"))]);
+    assert_ne!(code, 0);
+    assert!(err.contains("lowpass_hz = 1e-6 cuts into the fit band"), "{err}");
+    // Independent noise on the floor channel: the fit runs, and says it means little.
+    let text = std::fs::read_to_string(&measured).unwrap();
+    let mut noise = String::from("time_s,base_acc_m_s2,floor_acc_m_s2\n");
+    for (i, line) in text.lines().skip(1).enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        noise.push_str(&format!("{},{},{}\n", f[0], f[1], ((i * 7919) % 1009) as f64 / 504.5 - 1.0));
+    }
+    let noisy = dir.join("noisy.csv");
+    std::fs::write(&noisy, noise).unwrap();
+    write_fit("");
+    let (_, _, err) = seismic(&["identify", s(&fit), "--measured", s(&noisy), "--out", s(&dir.join("b"))]);
+    assert!(err.contains("warning: identify: the mean coherence over the band is"), "{err}");
+    // A byte-order mark and quoted names are read; a repeated name is refused.
+    let bom = dir.join("bom.csv");
+    std::fs::write(
+        &bom,
+        format!(
+            "\u{feff}\"time_s\",\"base_acc_m_s2\",\"floor_acc_m_s2\"\n{}",
+            text.lines().skip(1).map(|l| format!("{l}\n")).collect::<String>()
+        ),
+    )
+    .unwrap();
+    let (code, _, err) = seismic(&["identify", s(&fit), "--measured", s(&bom), "--out", s(&dir.join("c"))]);
+    assert_eq!(code, 0, "{err}");
+    let twice = dir.join("twice.csv");
+    std::fs::write(&twice, text.replacen("floor_acc_m_s2", "base_acc_m_s2", 1)).unwrap();
+    let (code, _, err) = seismic(&["identify", s(&fit), "--measured", s(&twice), "--out", s(&dir.join("d"))]);
+    assert_ne!(code, 0);
+    assert!(err.contains("line 1: two columns are named \"base_acc_m_s2\""), "{err}");
 }

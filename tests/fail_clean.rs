@@ -710,7 +710,7 @@ fn generated_values_print_without_float_noise() {
     assert_eq!(code, 0, "{err}");
     let csv = std::fs::read_to_string(dir.join("out/g.csv")).unwrap();
     // 0.0368115 g × 9.80665 m/s² per g = 0.360997496475 m/s² exactly (368115 × 980665 = 360 997 496 475).
-    assert!(csv.lines().nth(2).unwrap().starts_with("0.010000,3.60997496475e-1,"), "{csv}");
+    assert!(csv.lines().nth(2).unwrap().starts_with("0.01,3.60997496475e-1,"), "{csv}");
 }
 
 // Found by an independent red-team pass of the above; each failed before its fix.

@@ -38,7 +38,7 @@ pub fn history_csv(report: &RunReport, index: usize) -> Result<Vec<u8>> {
     let mut row: Vec<String> = Vec::new();
     for i in 0..h.time_s.len() {
         row.clear();
-        row.push(format!("{:.6}", h.time_s[i]));
+        row.push(crate::numbers::tidy(h.time_s[i]).to_string());
         row.push(sci(h.ground_m_s2[i]));
         row.extend((0..h.dof_count).map(|d| sci(h.value(i, d))));
         let unc = rec.uncontrolled_response_m.get(i).copied().unwrap_or(f64::NAN);

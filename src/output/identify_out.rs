@@ -45,6 +45,7 @@ pub fn identify_json(id: &Identification) -> Result<Vec<u8>> {
         "parameters": params,
         "residual_rms_initial": id.residual_initial,
         "residual_rms_fitted": id.residual_fitted,
+        "warnings": id.warnings,
     });
     let mut bytes = serde_json::to_vec_pretty(&doc)
         .map_err(|e| Error::Output { path: "identify.json".into(), message: e.to_string() })?;

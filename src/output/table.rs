@@ -113,11 +113,11 @@ pub fn run_table(report: &RunReport) -> String {
         let st = crate::app::statistics(&j1);
         let _ = writeln!(
             s,
-            "ensemble {} ({} realisations): J1 mean {:.4}, std {:.4}, 84th percentile {:.4}",
+            "ensemble {} ({} realisations): J1 mean {:.4}, std {}, 84th percentile {:.4}",
             e.name,
             e.members.len(),
             st.mean,
-            st.std,
+            st.std.map_or_else(|| "-".to_string(), |v| format!("{v:.4}")),
             st.p84
         );
     }
