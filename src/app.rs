@@ -89,16 +89,28 @@ pub fn statistics(values: &[f64]) -> Statistics {
     Statistics { mean, std: var.map(f64::sqrt), p84 }
 }
 
-fn ensembles(specs: &[RecordSpec]) -> Vec<Ensemble> {
-    let mut out: Vec<Ensemble> = Vec::new();
+/// The records of `specs` grouped by the key `key_of` gives them (records without one left
+/// out), groups in order of first appearance: (key, [(tag, record index)]).
+fn groups<T>(
+    specs: &[RecordSpec],
+    key_of: impl Fn(&RecordSpec) -> Option<(String, T)>,
+) -> Vec<(String, Vec<(T, usize)>)> {
+    let mut out: Vec<(String, Vec<(T, usize)>)> = Vec::new();
     for (i, spec) in specs.iter().enumerate() {
-        let Some(name) = &spec.realisation_of else { continue };
-        match out.iter_mut().find(|e| &e.name == name) {
-            Some(e) => e.members.push(i),
-            None => out.push(Ensemble { name: name.clone(), members: vec![i] }),
+        let Some((key, tag)) = key_of(spec) else { continue };
+        match out.iter_mut().find(|g| g.0 == key) {
+            Some(g) => g.1.push((tag, i)),
+            None => out.push((key, vec![(tag, i)])),
         }
     }
     out
+}
+
+fn ensembles(specs: &[RecordSpec]) -> Vec<Ensemble> {
+    groups(specs, |s| s.realisation_of.clone().map(|n| (n, ())))
+        .into_iter()
+        .map(|(name, members)| Ensemble { name, members: members.into_iter().map(|m| m.1).collect() })
+        .collect()
 }
 
 /// A recording of several components, each run as its own record.
@@ -114,19 +126,14 @@ pub struct Recording {
 
 /// The recordings among `specs`, with the component of largest J1 in `results`.
 fn recordings(specs: &[RecordSpec], results: &[RecordResult]) -> Vec<Recording> {
-    let mut out: Vec<Recording> = Vec::new();
-    for (i, spec) in specs.iter().enumerate() {
-        let Some((name, component)) = &spec.component_of else { continue };
-        match out.iter_mut().find(|r| &r.name == name) {
-            Some(r) => r.components.push((component.clone(), i)),
-            None => out.push(Recording { name: name.clone(), components: vec![(component.clone(), i)], worse: i }),
-        }
-    }
-    for r in &mut out {
-        let j1 = |i: usize| results[i].performance.j1;
-        r.worse = r.components.iter().map(|c| c.1).fold(r.components[0].1, |w, i| if j1(i) > j1(w) { i } else { w });
-    }
-    out
+    let j1 = |i: usize| results[i].performance.j1;
+    groups(specs, |s| s.component_of.clone())
+        .into_iter()
+        .map(|(name, components)| {
+            let worse = components.iter().map(|c| c.1).fold(components[0].1, |w, i| if j1(i) > j1(w) { i } else { w });
+            Recording { name, components, worse }
+        })
+        .collect()
 }
 
 /// Results under one record.
@@ -245,16 +252,16 @@ pub fn in_scenario(scenario: &Scenario, e: Error) -> Error {
 /// bands past a record's Nyquist frequency, are refused.
 pub fn check_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> {
     for (g, spec) in records.iter().zip(&scenario.records) {
-        let spec = &RecordSpec { name: source_label(spec), ..spec.clone() };
+        let source_name = source_label(spec);
         if g.pga_m_s2() == 0.0 {
             return Err(Error::Record {
-                source_name: spec.name.clone(),
+                source_name,
                 message: "every sample is zero (after scaling): there is no motion, and J1 is undefined".into(),
             });
         }
         if g.pga_m_s2() > MAX_PGA_M_S2 {
             return Err(Error::Record {
-                source_name: spec.name.clone(),
+                source_name,
                 message: format!(
                     "the peak acceleration is {} m/s2 after scaling, above {MAX_PGA_M_S2} m/s2 (100 g): check the units and scale",
                     crate::numbers::show(g.pga_m_s2())
@@ -263,7 +270,7 @@ pub fn check_records(scenario: &Scenario, records: &[GroundMotion]) -> Result<()
         }
         if g.pga_m_s2() < MIN_PGA_M_S2 {
             return Err(Error::Record {
-                source_name: spec.name.clone(),
+                source_name,
                 message: format!(
                     "the peak acceleration is {:e} m/s2 after scaling, below {MIN_PGA_M_S2:e} m/s2: too small to compute J1 with (check scale)",
                     g.pga_m_s2()
@@ -478,7 +485,9 @@ pub fn source_label(spec: &RecordSpec) -> String {
     match &spec.source {
         RecordSource::BuiltIn(b) => format!("built-in {} ({})", b.name, b.description),
         RecordSource::File(p) => p.display().to_string(),
-        RecordSource::Generated(g, k) => format!("generated {:?}, seed {}, realisation {}", g.shape, g.seed, k + 1),
+        RecordSource::Generated(g, k) => {
+            format!("generated {}, seed {}, realisation {}", g.shape.label(), g.seed, k + 1)
+        }
     }
 }
 
@@ -652,8 +661,8 @@ fn preview_structure(scenario: &Scenario) -> Result<Structure> {
 }
 
 /// Refuses, before it starts, work past `[analysis] max_steps`: `runs` analyses of every
-/// record with and without the absorbers (at least three steps' worth each when the step error
-/// is estimated: h and h/2).
+/// record with and without the absorbers, each counted at its most (h alone; h and h/2 at a
+/// fixed step; refinement to h/8 at the default step).
 pub fn check_work(scenario: &Scenario, records: &[GroundMotion], runs: f64) -> Result<()> {
     let sizes: Vec<(usize, f64)> = records.iter().map(|g| (g.samples_m_s2().len(), g.dt_s())).collect();
     check_work_of(scenario, &sizes, runs)

@@ -87,6 +87,19 @@ pub struct Generator {
     pub seed: u64,
 }
 
+impl Shape {
+    /// The kind as written in scenarios, with its parameters: `white-noise 0.5-20 Hz`.
+    pub fn label(&self) -> String {
+        match *self {
+            Shape::WhiteNoise { lo_hz, hi_hz } => format!("white-noise {lo_hz}-{hi_hz} Hz"),
+            Shape::KanaiTajimi { fg_hz, zeta_g } => format!("kanai-tajimi fg = {fg_hz} Hz, zeta_g = {zeta_g}"),
+            Shape::CloughPenzien { fg_hz, zeta_g, ff_hz, zeta_f } => {
+                format!("clough-penzien fg = {fg_hz} Hz, zeta_g = {zeta_g}, ff = {ff_hz} Hz, zeta_f = {zeta_f}")
+            }
+        }
+    }
+}
+
 impl Generator {
     /// Samples in a realisation.
     pub fn samples(&self) -> usize {

@@ -207,7 +207,17 @@ fn the_generated_noise_has_its_target_spectrum() {
         let text = format!("name = \"g\"\n[[records]]\nname = \"n\"\ngenerator = {generator}\nrealisations = 40\n");
         let scenario = Scenario::parse(&text, Path::new("g.toml")).unwrap();
         let records = seismic::app::load_records(&scenario).unwrap();
-        let seismic::scenario::RecordSource::Generated(g, _) = scenario.records[0].source else { panic!() };
+        // The targets, from the closed forms: white noise rms² over its band; Kanai-Tajimi
+        // 4π S0 (1 + 4ζ²r²) / ((1 − r²)² + 4ζ²r²), r = f / fg.
+        let target_at = |f: f64| {
+            if generator.contains("white-noise") {
+                0.25 / 19.5
+            } else {
+                let (r, z) = (f / 2.5, 0.6);
+                4.0 * std::f64::consts::PI * 0.001 * (1.0 + 4.0 * z * z * r * r)
+                    / ((1.0 - r * r).powi(2) + 4.0 * z * z * r * r)
+            }
+        };
         let segment = 2000; // 10 s: 0.1 Hz bins
         let mut psd = vec![0.0; segment / 2 + 1];
         for r in &records {
@@ -225,7 +235,7 @@ fn the_generated_noise_has_its_target_spectrum() {
                 .filter(|k| (*k as f64 * 0.1) >= lo as f64 && (*k as f64 * 0.1) < lo as f64 + 1.0)
                 .collect();
             let measured: f64 = bins.iter().map(|&k| psd[k]).sum::<f64>() / bins.len() as f64;
-            let target: f64 = bins.iter().map(|&k| g.psd(k as f64 * 0.1)).sum::<f64>() / bins.len() as f64;
+            let target: f64 = bins.iter().map(|&k| target_at(k as f64 * 0.1)).sum::<f64>() / bins.len() as f64;
             assert!((measured / target - 1.0).abs() < 0.10, "{generator}: {lo}-{} Hz: {measured} vs {target}", lo + 1);
         }
         // Reproducible: the same seed gives the same samples.
@@ -388,6 +398,9 @@ fn red_team_oversized_generators_are_refused_before_they_are_made() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("o1/summary.json")).unwrap()).unwrap();
     assert!(v["ensembles"][0]["J1"]["std"].is_null());
+    // Its source reads as the scenario wrote it.
+    let source = v["records"][0]["source"].as_str().unwrap();
+    assert!(source.starts_with("generated white-noise 0.5-20 Hz, seed "), "{source}");
 }
 
 #[test]

@@ -339,3 +339,24 @@ fn red_team_rows_components_and_counts_are_checked() {
         .unwrap_err();
     assert!(err.contains("DURATION_S 95.64 s disagrees"), "{err}");
 }
+
+#[test]
+fn a_peak_stated_in_other_units_is_checked_in_them() {
+    // The ESM file rewritten in m/s²: its PGA_CM/S^2 line still speaks cm/s² and must still match.
+    let esm = std::fs::read_to_string("tests/data/formats/esm/HI.ARS1..HNE.D.20190728.160908.C.ACC.ASC").unwrap();
+    let mut out = String::new();
+    let mut data = false;
+    for line in esm.lines() {
+        if data {
+            out.push_str(&format!("{:e}\n", line.trim().parse::<f64>().unwrap() / 100.0));
+        } else {
+            out.push_str(&line.replace("UNITS: cm/s^2", "UNITS: m/s^2"));
+            out.push('\n');
+            data = line.starts_with("USER5");
+        }
+    }
+    let g = read_file("ms.ASC", &out, "").unwrap();
+    assert!((g.pga_m_s2() - 0.300022e-2).abs() < 1e-9);
+    let err = read_file("ms2.ASC", &out.replace("PGA_CM/S^2: 0.300022", "PGA_CM/S^2: 30.0022"), "").unwrap_err();
+    assert!(err.contains("states a peak of 30.0022 cm/s2"), "{err}");
+}

@@ -289,6 +289,10 @@ fn seismic_spectrum_writes_the_spectra_and_marks_the_periods() {
     let row: Vec<f64> = csv.lines().nth(10).unwrap().split(',').map(|v| v.parse().unwrap()).collect();
     let w = std::f64::consts::TAU / row[0];
     assert!((row[1] - w * w * row[3] / G_TO_M_S2).abs() < 1e-9 * row[1] && (row[2] - w * row[3]).abs() < 1e-9 * row[2]);
+    // The printed peak is never below the PSA at a natural period (those are between grid points).
+    let row: Vec<f64> = stdout.lines().nth(2).unwrap().split_whitespace().skip(1).map(|v| v.parse().unwrap()).collect();
+    let (psa_t1, psa_t2, peak) = (row[2], row[3], row[4]);
+    assert!(peak >= psa_t1 && peak >= psa_t2, "{stdout}");
     let svg = std::fs::read_to_string(out.join("spectrum_psa.svg")).unwrap();
     assert!(svg.contains("T1 = 0.436 s") && svg.contains("T2 = 0.167 s"), "the natural periods are marked");
 }
