@@ -202,25 +202,31 @@ impl Model<'_> {
         m
     }
 
+    /// The bare building with these modal damping ratios.
+    fn building(&self) -> Result<Building> {
+        let b = &self.scenario.building;
+        Building::new(b.masses_kg().to_vec(), b.storey_stiffness_n_per_m().to_vec(), self.damping.clone())
+    }
+
+    /// The designed absorbers of these parameters on `building`.
+    fn absorbers_on(&self, building: &Building) -> Result<Vec<crate::design::DesignedAbsorber>> {
+        let s = self.scenario;
+        let a = &s.analysis;
+        let designer = Designer::new(building, &s.absorbers, a.gravity_m_s2, a.response_floor, &s.design)?;
+        Ok(designer.fixed_design(&self.tunings, crate::scenario::TuningName::Manual)?.absorbers)
+    }
+
     /// The designed absorbers of these parameters.
     fn absorbers(&self) -> Result<Vec<crate::design::DesignedAbsorber>> {
-        let s = self.scenario;
-        let b = &s.building;
-        let building =
-            Building::new(b.masses_kg().to_vec(), b.storey_stiffness_n_per_m().to_vec(), self.damping.clone())?;
-        let a = &s.analysis;
-        let designer = Designer::new(&building, &s.absorbers, a.gravity_m_s2, a.response_floor, &s.design)?;
-        Ok(designer.fixed_design(&self.tunings, crate::scenario::TuningName::Manual)?.absorbers)
+        self.absorbers_on(&self.building()?)
     }
 
     /// The amplitude ratio |floor / base| of the small-angle model at `freqs`.
     fn curve(&self, floor: usize, freqs: &[f64]) -> Result<Vec<f64>> {
-        let s = self.scenario;
-        let b = &s.building;
-        let building =
-            Building::new(b.masses_kg().to_vec(), b.storey_stiffness_n_per_m().to_vec(), self.damping.clone())?;
-        let absorbers = self.absorbers()?.iter().map(|d| d.absorber).collect();
-        let structure = Structure::new(&building, absorbers, PendulumModel::Linear, s.analysis.gravity_m_s2)?;
+        let building = self.building()?;
+        let absorbers = self.absorbers_on(&building)?.iter().map(|d| d.absorber).collect();
+        let structure =
+            Structure::new(&building, absorbers, PendulumModel::Linear, self.scenario.analysis.gravity_m_s2)?;
         Ok(FrequencyResponse::new(LinearSystem::at_rest(&structure), floor - 1).curve(freqs))
     }
 }

@@ -38,8 +38,13 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
     let scenario = Scenario::load(&path)?.with_record_files(extra)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("output").join(&scenario.name));
     // Every input is read and checked before the folder is locked and any work starts.
-    seismic::app::check_generated(&scenario)?;
-    let records = seismic::app::load_records(&scenario)?;
+    // (identify reads a measurement, not the scenario's records)
+    let records = if matches!(command, cli::Command::Identify { .. }) {
+        Vec::new()
+    } else {
+        seismic::app::check_generated(&scenario)?;
+        seismic::app::load_records(&scenario)?
+    };
     let mut inputs = input_files(&scenario);
     match &command {
         cli::Command::Merge { shards, .. } => {

@@ -547,7 +547,9 @@ pub const MAX_REALISATIONS: usize = 1_000;
 /// The default seed of a generated record: from its name, so that two records of one scenario
 /// never share their random numbers.
 fn seed_of(name: &str) -> u64 {
-    name.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3))
+    use sha2::{Digest, Sha256};
+    let digest = Sha256::digest(name.as_bytes());
+    u64::from_le_bytes(digest[..8].try_into().unwrap_or_default())
 }
 
 fn generator(g: &RawGenerator, name: &str) -> std::result::Result<crate::generate::Generator, String> {
@@ -1020,21 +1022,11 @@ impl Scenario {
         let mut seen: Vec<String> = Vec::new();
         for f in files {
             let text = f.to_string_lossy().into_owned();
-            let raw = RawRecord {
-                name: None,
-                file: Some(text.clone()),
-                files: None,
-                components: None,
-                columns: None,
-                format: None,
-                column: None,
-                units: None,
-                dt_s: None,
-                scale: 1.0,
-                scale_to: None,
-                generator: None,
-                realisations: None,
-            };
+            // Exactly the `[[records]]` entry `file = "<path>"`, with its defaults.
+            let mut entry = toml::Table::new();
+            entry.insert("file".into(), toml::Value::String(text.clone()));
+            let raw: RawRecord =
+                entry.try_into().map_err(|e| scenario_error(&self.path, format!("--record {text}: {e}")))?;
             let spec = record(raw, Path::new(""), None, floors)
                 .map_err(|m| scenario_error(&self.path, format!("--record {text}: {m}")))?;
             if seen.contains(&spec.name) {

@@ -443,6 +443,11 @@ fn red_team_identify_refuses_or_warns_on_garbage() {
     .unwrap();
     let (code, _, err) = seismic(&["identify", s(&fit), "--measured", s(&bom), "--out", s(&dir.join("c"))]);
     assert_eq!(code, 0, "{err}");
+    // identify needs the measurement, not the scenario's records: a missing one is no obstacle.
+    std::fs::write(&fit, format!("name = \"fit\"\n{PAPER_ABSORBERS}[[records]]\nfile = \"nowhere.txt\"\n")).unwrap();
+    let (code, _, err) = seismic(&["identify", s(&fit), "--measured", s(&measured), "--out", s(&dir.join("e"))]);
+    assert_eq!(code, 0, "{err}");
+    write_fit("");
     let twice = dir.join("twice.csv");
     std::fs::write(&twice, text.replacen("floor_acc_m_s2", "base_acc_m_s2", 1)).unwrap();
     let (code, _, err) = seismic(&["identify", s(&fit), "--measured", s(&twice), "--out", s(&dir.join("d"))]);
