@@ -41,7 +41,7 @@ fn rig_absorbers(zeta: f64) -> String {
     )
 }
 
-const PAPER_ABSORBERS: &str = "[[absorbers]]\nkind = \"pendulum\"\nfloor = 2\nmode = 1\nmass_ratio = 0.12\n[[absorbers]]\nkind = \"spring-mass\"\nfloor = 2\nmode = 2\nmass_ratio = 0.052\n";
+const PAPER_ABSORBERS: &str = paper_absorbers!();
 
 /// Runs `scenario` (one generated record named `table`) and writes its base and floor-2
 /// absolute accelerations, each with Gaussian noise of `noise` times its RMS, as a measurement.

@@ -57,19 +57,7 @@ fn assert_clean_failure(code: i32, stderr: &str, expected: &[&str]) {
     }
 }
 
-const PAPER: &str = r#"
-name = "case"
-[[absorbers]]
-kind = "pendulum"
-floor = 2
-mode = 1
-mass_ratio = 0.12
-[[absorbers]]
-kind = "spring-mass"
-floor = 2
-mode = 2
-mass_ratio = 0.052
-"#;
+const PAPER: &str = concat!("\nname = \"case\"\n", paper_absorbers!());
 
 /// A short record of its own (cm/s², 5 ms), starting and ending at rest.
 const RECORD: &str = "% Acc. in cm/sec^2 and dt=0.005 sec.\n0\n40\n-80\n60\n-20\n0\n";

@@ -3,6 +3,15 @@
 //! docs/model.md §2 coded afresh for ode_solvers' Dop853. Nothing here calls the model under test.
 #![allow(dead_code)]
 
+/// The paper's two absorbers as scenario text: a pendulum on floor 2 tuned to mode 1 (μ1 = 0.12)
+/// and a spring-mass on floor 2 tuned to mode 2 (μ2 = 0.052), by fixed points.
+#[macro_export]
+macro_rules! paper_absorbers {
+    () => {
+        "[[absorbers]]\nkind = \"pendulum\"\nfloor = 2\nmode = 1\nmass_ratio = 0.12\n[[absorbers]]\nkind = \"spring-mass\"\nfloor = 2\nmode = 2\nmass_ratio = 0.052\n"
+    };
+}
+
 use nalgebra::{DMatrix, DVector, Matrix4, SVector, Vector4};
 use ode_solvers::{Dop853, OutputType, System};
 
