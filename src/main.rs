@@ -149,7 +149,7 @@ fn input_files(scenario: &Scenario) -> Vec<PathBuf> {
     let mut files = vec![scenario.path.clone()];
     files.extend(scenario.records.iter().filter_map(|r| match &r.source {
         RecordSource::File(p) => Some(p.clone()),
-        RecordSource::BuiltIn(_) | RecordSource::Generated(..) => None,
+        RecordSource::BuiltIn(_) | RecordSource::Generated(..) | RecordSource::Given(..) => None,
     }));
     files
 }

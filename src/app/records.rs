@@ -102,7 +102,8 @@ pub fn load_records(scenario: &Scenario) -> Result<Vec<GroundMotion>> {
     Ok(records)
 }
 
-pub(crate) fn load_record(spec: &RecordSpec) -> Result<GroundMotion> {
+/// Reads one record as its spec says (file, built-in, generated or given), scaled by its `scale`.
+pub fn load_record(spec: &RecordSpec) -> Result<GroundMotion> {
     let ground = match &spec.source {
         RecordSource::BuiltIn(b) => parse_record(b.text, b.name, &spec.options)?,
         RecordSource::File(path) => {
@@ -112,6 +113,7 @@ pub(crate) fn load_record(spec: &RecordSpec) -> Result<GroundMotion> {
             parse_record(&text, &shown, &spec.options)?
         }
         RecordSource::Generated(g, k) => g.realisation(&spec.name, *k)?,
+        RecordSource::Given(g, _) => (**g).clone(),
     };
     Ok(ground.scaled(spec.scale))
 }
@@ -124,5 +126,6 @@ pub fn source_label(spec: &RecordSpec) -> String {
         RecordSource::Generated(g, k) => {
             format!("generated {}, seed {}, realisation {}", g.shape.label(), g.seed, k + 1)
         }
+        RecordSource::Given(_, source) => source.clone(),
     }
 }

@@ -181,6 +181,12 @@ impl GroundMotion {
         })
     }
 
+    /// The record named `name`.
+    pub fn with_name(mut self, name: impl Into<String>) -> Self {
+        self.name = name.into();
+        self
+    }
+
     /// The record with `meta` as what its file says about it.
     pub fn with_meta(mut self, meta: RecordMeta) -> Self {
         self.meta = meta;

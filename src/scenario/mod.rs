@@ -13,7 +13,7 @@ use crate::design::{AbsorberSpec, Band, DesignSettings, MassSpec, TuningName};
 use crate::error::{Error, Result};
 use crate::model::device::Keys;
 use crate::model::{column_storey_stiffness, devices, Building, Equations, STANDARD_GRAVITY_M_S2};
-use crate::record::{AccelerationUnits, ReadOptions, RecordFormat};
+use crate::record::{AccelerationUnits, GroundMotion, ReadOptions, RecordFormat};
 use crate::solver::dopri::DopriSettings;
 use crate::solver::{NewmarkSettings, NewtonSettings};
 
@@ -327,6 +327,62 @@ impl Scenario {
         }
         Ok(self)
     }
+}
+
+impl Scenario {
+    /// The scenario with `records` in place of its `[[records]]`: a library caller's own records
+    /// (the Python module's), each with where it came from in words. Their names are checked as
+    /// a `[[records]]` name is; `[scaling]` still applies to them.
+    pub fn with_given_records(mut self, records: Vec<(GroundMotion, String)>) -> Result<Self> {
+        let fail = |m: String| scenario_error(&self.path, m);
+        if records.is_empty() {
+            return Err(fail("no records given: give at least one ground motion".into()));
+        }
+        if records.len() > MAX_RECORDS {
+            return Err(fail(format!("{} records given, above the limit of {MAX_RECORDS}", records.len())));
+        }
+        let mut specs: Vec<RecordSpec> = Vec::new();
+        for (i, (motion, source)) in records.into_iter().enumerate() {
+            let name = motion.name().to_string();
+            let named = |m: String| fail(format!("record #{} ({name:?}): {m}", i + 1));
+            check_name("name", &name).map_err(named)?;
+            if is_reserved_record_name(&name) {
+                return Err(named("the name is reserved: its .csv would collide with an output of seismic".into()));
+            }
+            if specs.iter().any(|s| s.name == name) {
+                return Err(named("another given record has this name; give each a distinct name".into()));
+            }
+            specs.push(RecordSpec {
+                name,
+                component_of: None,
+                realisation_of: None,
+                scale_to: None,
+                source: RecordSource::Given(std::sync::Arc::new(motion), source),
+                options: ReadOptions::default(),
+                scale: 1.0,
+            });
+        }
+        self.records = specs;
+        Ok(self)
+    }
+}
+
+/// The record of one `[[records]]` entry holding a single `file` (a path resolved against
+/// `base`, or a built-in name) with its reader keys (`format`, `column`, `units`, `dt_s`,
+/// `scale`, `name`): how a library caller reads a record file as a scenario would. `source`
+/// names the entry in errors.
+pub fn record_entry(entry: toml::Table, base: &Path, source: &str) -> Result<RecordSpec> {
+    let fail = |message: String| Error::Record { source_name: source.to_string(), message };
+    let raw: RawRecord = entry.try_into().map_err(|e: toml::de::Error| fail(e.message().trim().replace('\n', " ")))?;
+    if raw.scale_to.is_some() || raw.components.is_some() || raw.files.is_some() || raw.generator.is_some() {
+        return Err(fail(
+            "a single record file is read here: scale_to, components, files and generator go in a scenario".into(),
+        ));
+    }
+    if raw.file.is_none() {
+        return Err(fail("give the file".into()));
+    }
+    records::record(raw, base, None, usize::MAX).map_err(fail)
 }
 
 fn scenario_error(path: &Path, message: String) -> Error {

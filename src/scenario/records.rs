@@ -261,6 +261,9 @@ pub enum RecordSource {
     BuiltIn(&'static crate::record::BuiltIn),
     /// A file, resolved against the scenario's folder.
     File(PathBuf),
+    /// A record given by a library caller (the Python module's numpy records), used as it is,
+    /// with where it came from in words.
+    Given(std::sync::Arc<crate::record::GroundMotion>, String),
 }
 
 /// A validated record request.

@@ -1,0 +1,96 @@
+"""The Python module computes what the command line computes: the same J1, to the last digit."""
+
+import json
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import seismic
+
+
+def read_csv(path):
+    """A CSV read back exactly (pandas 3 reads round-trip by default and deprecates the option)."""
+    exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+    return pd.read_csv(path, **exact)
+
+# A small sweep of the paper's case: 5 points of each mass ratio, fixed points, both records.
+SWEEP = """
+name = "small_sweep"
+[[absorbers]]
+kind = "pendulum"
+floor = 2
+mode = 1
+mass_ratio = 0.12
+tuning = "fixed-points"
+[[absorbers]]
+kind = "spring-mass"
+floor = 2
+mode = 2
+mass_ratio = 0.052
+tuning = "fixed-points"
+[[records]]
+file = "elcentro"
+[[records]]
+file = "kobe"
+[analysis]
+equations = "nonlinear"
+[sweep]
+mu1 = { start = 0.12, stop = 0.48, count = 5 }
+mu2 = { start = 0.052, stop = 0.208, count = 5 }
+mode = "lines"
+designs = ["fixed-points"]
+"""
+
+
+def test_kobe_j1_equals_the_cli_summary(cli, repo, tmp_path):
+    cli("run", "scenarios/kobe.toml", "--out", tmp_path)
+    expected = json.loads((tmp_path / "summary.json").read_text())
+    with pytest.warns(seismic.SeismicWarning):
+        result = seismic.run(seismic.Scenario.load(repo / "scenarios" / "kobe.toml"))
+    kobe = result.record("kobe")
+    # The paper's Kobe case: J1 from the CLI's file, compared as floats (every digit).
+    assert kobe.J1 == expected["records"][0]["J1"]
+    assert kobe.j1 == kobe.J1
+    skip = {"elapsed_s"}  # wall time differs between two runs
+    for key, value in expected["records"][0].items():
+        if key not in skip:
+            assert getattr(kobe, key) == value, key
+    for key in ("frequencies_hz", "equivalent_masses_kg", "absorbers", "integrator", "equations"):
+        assert getattr(result, key) == expected[key], key
+    # The time history: the CLI's kobe.csv holds the same numbers rounded to 12 significant
+    # digits (its documented precision), column for column.
+    csv = read_csv(tmp_path / "kobe.csv")
+    frame = kobe.to_pandas()
+    assert list(frame.columns) == list(csv.columns)
+    assert len(frame) == len(csv) == 6000
+    twelve_digits = np.vectorize(lambda x: float(f"{x:.11e}"))
+    for column in csv.columns:
+        np.testing.assert_array_equal(twelve_digits(frame[column]), csv[column], err_msg=column)
+
+
+def test_sweep_dataframe_equals_the_cli_table(cli, tmp_path):
+    path = tmp_path / "small_sweep.toml"
+    path.write_text(SWEEP)
+    cli("sweep", path, "--out", tmp_path / "out")
+    expected = read_csv(tmp_path / "out" / "j1_table.csv")
+    table = seismic.sweep(seismic.Scenario.load(path))
+    assert len(table) == 2 * (5 + 5)  # two records, two lines of 5 points
+    assert list(table.columns) == list(expected.columns)
+    pd.testing.assert_frame_equal(table, expected, check_exact=True)
+    assert (table["status"] == "ok").all()
+
+
+def test_from_dict_and_from_toml_equal_load(repo):
+    if sys.version_info < (3, 11):
+        pytest.skip("tomllib (the reference TOML reader) needs Python 3.11")
+    import tomllib
+
+    path = repo / "scenarios" / "kobe.toml"
+    text = path.read_text()
+    with pytest.warns(seismic.SeismicWarning):
+        j1_file = seismic.run(seismic.Scenario.load(path)).records[0].J1
+        j1_text = seismic.run(seismic.Scenario.from_toml(text)).records[0].J1
+        j1_dict = seismic.run(seismic.Scenario.from_dict(tomllib.loads(text))).records[0].J1
+    assert j1_file == j1_text == j1_dict

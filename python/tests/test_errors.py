@@ -1,0 +1,78 @@
+"""Bad input raises the module's typed exceptions with the command line's one-line messages."""
+
+import pytest
+
+import seismic
+
+BASE = """
+name = "bad"
+[[absorbers]]
+kind = "pendulum"
+floor = 2
+mode = 1
+mass_ratio = 0.12
+[[records]]
+file = "kobe"
+"""
+
+
+def test_scenario_errors_name_the_file_and_key(tmp_path):
+    with pytest.raises(seismic.ScenarioError, match=r"^<toml>: \[\[absorbers\]\] #1: .*mass_ratio = -1"):
+        seismic.Scenario.from_toml(BASE.replace("mass_ratio = 0.12", "mass_ratio = -1"))
+    with pytest.raises(seismic.ScenarioError, match=r"line 2, column"):
+        seismic.Scenario.from_toml("name = 'x'\n[[absorbers\n")
+    with pytest.raises(seismic.ScenarioError, match="missing.toml"):
+        seismic.Scenario.load(tmp_path / "missing.toml")
+    with pytest.raises(seismic.ScenarioError, match="unknown field `colour`"):
+        seismic.Scenario.from_dict({"name": "x", "colour": "red", "records": [{"file": "kobe"}]})
+    with pytest.raises(seismic.ScenarioError, match="not expressible in TOML"):
+        seismic.Scenario.from_dict({"name": "x", "records": [{"file": float("nan")}]})
+    # Every error is a SeismicError, the message one line.
+    with pytest.raises(seismic.SeismicError) as e:
+        seismic.Scenario.from_toml(BASE.replace('file = "kobe"', 'file = "kobe"\nscale = 0'))
+    assert "\n" not in str(e.value)
+
+
+def test_record_errors(tmp_path):
+    with pytest.raises(seismic.RecordError, match="sample 3 is not finite"):
+        seismic.Record([0.0, 0.1, float("nan")], dt_s=0.01)
+    with pytest.raises(seismic.RecordError, match="1-D"):
+        seismic.Record([[0.0, 0.1], [0.2, 0.3]], dt_s=0.01)
+    with pytest.raises(seismic.RecordError, match="units"):
+        seismic.Record([0.0, 0.1], dt_s=0.01, units="furlongs")
+    with pytest.raises(seismic.RecordError, match="must be positive"):
+        seismic.Record([0.0, 0.1], dt_s=0.0)
+    with pytest.raises(seismic.RecordError, match="not numbers"):
+        seismic.Record(["a", "b"], dt_s=0.01)
+    with pytest.raises(seismic.RecordError, match="nothing.txt"):
+        seismic.Record.read(tmp_path / "nothing.txt")
+    with pytest.raises(seismic.RecordError, match="no motion"):
+        scenario = seismic.Scenario.from_toml(BASE)
+        seismic.run(scenario, records=[seismic.Record([0.0] * 100, dt_s=0.01, name="still")])
+    with pytest.raises(seismic.ScenarioError, match="two|distinct"):
+        r = seismic.Record([0.0, 0.1, 0.0], dt_s=0.01, name="same")
+        seismic.run(seismic.Scenario.from_toml(BASE), records=[r, r])
+
+
+def test_analysis_error_names_the_record():
+    scenario = seismic.Scenario.from_toml(BASE + '[analysis]\nmax_iterations = 1\nnewton_tolerance = 1e-15\n')
+    with pytest.raises(seismic.AnalysisError, match=r"^kobe: Newton failed at t = "):
+        seismic.run(scenario)
+
+
+def test_measurement_error_names_the_file_and_line(tmp_path):
+    measured = tmp_path / "measured.csv"
+    measured.write_text("this is not a table\n")
+    with pytest.raises(seismic.RecordError, match=r"measured.csv: line 1: no column"):
+        seismic.identify(seismic.Scenario.from_toml(BASE), measured)
+
+
+def test_failed_sweep_rows_raise_with_the_table():
+    # A scale of 1e8 makes the pendulum diverge: those rows fail, the others are kept.
+    text = BASE + '[sweep]\nmu1 = [0.12, 0.2]\nscales = [1.0, 1e8]\n'
+    with pytest.raises(seismic.AnalysisError, match=r"^(\d+) of (\d+) sweep rows failed") as e:
+        seismic.sweep(seismic.Scenario.from_toml(text))
+    table = e.value.table
+    failed, rows = map(int, str(e.value).split(" sweep")[0].split(" of "))
+    assert rows == len(table) and failed == rows // 2
+    assert list(table["status"] == "ok") == [s == 1.0 for s in table["scale"]]

@@ -1,0 +1,72 @@
+"""Records from numpy arrays are the records read from files."""
+
+import numpy as np
+import pytest
+
+import seismic
+
+MANUAL = """
+name = "elcentro_file"
+[[absorbers]]
+kind = "pendulum"
+floor = 2
+mode = 1
+mass_ratio = 0.12
+tuning = "fixed-points"
+[[absorbers]]
+kind = "spring-mass"
+floor = 2
+mode = 2
+mass_ratio = 0.052
+tuning = "fixed-points"
+[[records]]
+name = "elcentro"
+file = "{file}"
+[analysis]
+equations = "nonlinear"
+"""
+
+
+def chopra_file(repo):
+    return repo / "ground_motions" / "elcentro_1940_ns_chopra.csv"
+
+
+def test_numpy_record_equals_the_file_record(repo):
+    path = chopra_file(repo)
+    # The file read independently of seismic: time (s), acceleration (g).
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    dt_s = data[1, 0] - data[0, 0]
+    assert np.allclose(np.diff(data[:, 0]), dt_s)
+    mine = seismic.Record(data[:, 1], dt_s=dt_s, units="g", name="elcentro")
+    read = seismic.Record.read(path, name="elcentro")
+    np.testing.assert_array_equal(mine.acc_m_s2, data[:, 1] * 9.80665)
+    np.testing.assert_array_equal(mine.acc_m_s2, read.acc_m_s2)
+    assert mine.dt_s == read.dt_s == pytest.approx(0.02, abs=1e-15)
+
+    scenario = seismic.Scenario.from_toml(MANUAL.format(file=path.as_posix()))
+    from_file = seismic.run(scenario).record("elcentro")
+    from_numpy = seismic.run(scenario, records=[mine]).record("elcentro")
+    assert from_numpy.J1 == from_file.J1
+    assert from_numpy.peak_x2_m == from_file.peak_x2_m
+    np.testing.assert_array_equal(from_numpy.history["x2_m"], from_file.history["x2_m"])
+    assert from_numpy.source.startswith("numpy array")
+
+
+def test_built_in_record_and_time_axis():
+    kobe = seismic.Record.read("kobe")
+    assert kobe.name == "kobe" and kobe.dt_s == 0.005 and len(kobe) == 6000
+    assert kobe.pga_m_s2 == pytest.approx(8.25, abs=1e-12)  # the file's 825 cm/s2
+    assert kobe.time_s[-1] == pytest.approx(5999 * 0.005)
+    east_west = seismic.Record.read("kobe", column=2, name="kobe_ew")
+    assert east_west.name == "kobe_ew" and east_west.pga_m_s2 != kobe.pga_m_s2
+
+
+def test_records_replace_the_scenarios_and_scale(repo):
+    scenario = seismic.Scenario.load(repo / "scenarios" / "elcentro.toml")
+    record = seismic.Record.read("elcentro")
+    half = seismic.Record(record.acc_m_s2 * 0.5, dt_s=record.dt_s, units="m/s2", name="half")
+    result = seismic.run(scenario, records=[record, half])
+    assert [r.name for r in result.records] == ["elcentro", "half"]
+    # The uncontrolled peak of a linear bare building is proportional to the record.
+    full, halved = result.records
+    assert halved.peak_x2_uncontrolled_m == pytest.approx(0.5 * full.peak_x2_uncontrolled_m, rel=1e-9)
