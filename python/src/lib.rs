@@ -233,26 +233,33 @@ fn interruptible<T: Send + 'static>(
         })
         .map_err(|e| SeismicError::new_err(format!("cannot start the analysis thread: {e}")))?;
     let mut shown = (usize::MAX, usize::MAX);
+    let mut report = |shown: &mut (usize, usize)| -> PyResult<()> {
+        let now = (state.done.load(Ordering::Relaxed), state.total.load(Ordering::Relaxed));
+        if let Some(callback) = &progress {
+            if now != *shown && now.1 > 0 {
+                callback.call1(now)?;
+                *shown = now;
+            }
+        }
+        Ok(())
+    };
     loop {
         match py.detach(|| receive(&rx, Duration::from_millis(100))) {
-            Ok(value) => return Ok(value),
+            Ok(value) => {
+                report(&mut shown)?;
+                return Ok(value);
+            }
             Err(mpsc::RecvTimeoutError::Disconnected) => {
                 return Err(SeismicError::new_err("the analysis stopped without a result (an internal error)"))
             }
             Err(mpsc::RecvTimeoutError::Timeout) => {}
         }
-        if let Err(e) = py.check_signals() {
+        let stop = py.check_signals().and_then(|()| report(&mut shown));
+        if let Err(e) = stop {
             interrupt::request();
             // The analyses stop within a step; wait for them so that no work outlives the call.
             let _ = py.detach(|| receive(&rx, Duration::from_secs(10)));
             return Err(e);
-        }
-        let now = (state.done.load(Ordering::Relaxed), state.total.load(Ordering::Relaxed));
-        if let Some(callback) = &progress {
-            if now != shown && now.1 > 0 {
-                callback.call1(now)?;
-                shown = now;
-            }
         }
     }
 }

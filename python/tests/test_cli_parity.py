@@ -94,3 +94,30 @@ def test_from_dict_and_from_toml_equal_load(repo):
         j1_text = seismic.run(seismic.Scenario.from_toml(text)).records[0].J1
         j1_dict = seismic.run(seismic.Scenario.from_dict(tomllib.loads(text))).records[0].J1
     assert j1_file == j1_text == j1_dict
+
+
+def timeless(d):
+    """`d` without its wall times (elapsed_s), which differ between two runs."""
+    if isinstance(d, dict):
+        return {k: timeless(v) for k, v in d.items() if k != "elapsed_s"}
+    if isinstance(d, list):
+        return [timeless(v) for v in d]
+    return d
+
+
+def test_design_frf_and_spectrum_equal_the_cli_files(cli, repo, tmp_path):
+    path = repo / "scenarios" / "elcentro.toml"
+    scenario = seismic.Scenario.load(path)
+    cli("design", path, "--out", tmp_path / "design")
+    d = seismic.design(scenario)
+    assert timeless(d.summary) == timeless(json.loads((tmp_path / "design" / "design.json").read_text()))
+    pd.testing.assert_frame_equal(d.table, read_csv(tmp_path / "design" / "design.csv"), check_exact=True)
+    cli("frf", path, "--out", tmp_path / "frf")
+    f = seismic.frf(scenario)
+    assert "frequency_hz" in f.curves.columns and "bare_building" in f.curves.columns
+    for name, table in f.tables.items():
+        pd.testing.assert_frame_equal(table, read_csv(tmp_path / "frf" / name), check_exact=True, obj=name)
+    cli("spectrum", path, "--out", tmp_path / "spectrum")
+    pd.testing.assert_frame_equal(
+        seismic.spectrum(scenario), read_csv(tmp_path / "spectrum" / "spectrum.csv"), check_exact=True
+    )

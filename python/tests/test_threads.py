@@ -1,0 +1,80 @@
+"""Long jobs release the GIL, report progress, and stop on Ctrl-C."""
+
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import seismic
+
+# 2 records x 2 lines x N points of the paper's case, fixed points, nonlinear.
+LONG = """
+name = "long"
+[[absorbers]]
+kind = "pendulum"
+floor = 2
+mode = 1
+mass_ratio = 0.12
+[[absorbers]]
+kind = "spring-mass"
+floor = 2
+mode = 2
+mass_ratio = 0.052
+[[records]]
+file = "elcentro"
+[[records]]
+file = "kobe"
+[analysis]
+equations = "nonlinear"
+[sweep]
+mu1 = {{ start = 0.12, stop = 0.48, count = {n} }}
+mu2 = {{ start = 0.052, stop = 0.208, count = {n} }}
+mode = "lines"
+designs = ["fixed-points"]
+"""
+
+
+def test_progress_reaches_every_point_design():
+    calls = []
+    table = seismic.sweep(seismic.Scenario.from_toml(LONG.format(n=20)), progress=lambda d, n: calls.append((d, n)))
+    assert len(table) == 2 * 2 * 20
+    assert calls[-1] == (40, 40)  # 40 point-designs, each run under both records
+    assert all(a[0] <= b[0] for a, b in zip(calls, calls[1:]))
+
+
+def test_other_threads_run_during_a_sweep():
+    scenario = seismic.Scenario.from_toml(LONG.format(n=30))
+    worker = threading.Thread(target=seismic.sweep, args=(scenario,))
+    worker.start()
+    time.sleep(0.05)
+    spins = 0
+    while worker.is_alive():
+        spins += 1  # this thread holds the GIL only if the sweep released it
+    worker.join()
+    # Held for the whole sweep (~2 s), the GIL would leave this loop a handful of turns.
+    assert spins > 100_000, spins
+
+
+def test_ctrl_c_interrupts_a_sweep(tmp_path):
+    script = tmp_path / "long.py"
+    script.write_text(
+        "import seismic, sys\n"
+        f"s = seismic.Scenario.from_toml({LONG.format(n=300)!r})\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        "    seismic.sweep(s)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+        "    sys.exit(3)\n"
+        "print('finished', flush=True)\n"
+    )
+    child = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert child.stdout.readline().strip() == "started"
+    time.sleep(1.5)  # well into a sweep of ~20 s
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=60)
+    stopped_s = time.monotonic() - sent
+    assert child.returncode == 3 and out.strip() == "interrupted", (out, err)
+    assert stopped_s < 5.0, stopped_s
