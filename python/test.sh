@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Builds the Python package in a fresh virtual environment (packages from PyPI) and runs its
+# tests, python/tests, against this checkout's `seismic` binary. Needs Python 3.9+ with venv,
+# and the Rust toolchain.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+venv="$(mktemp -d)/venv"
+python3 -m venv "$venv"
+"$venv/bin/python" -m pip install --quiet --upgrade pip
+"$venv/bin/python" -m pip install --quiet maturin pytest numpy pandas matplotlib
+"$venv/bin/python" -m pip install --quiet ./python
+cargo build --release --quiet --bin seismic
+MPLBACKEND=Agg "$venv/bin/python" -m pytest -p no:cacheprovider python/tests
