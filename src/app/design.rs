@@ -110,6 +110,12 @@ pub struct FrfReport {
     pub designs: Vec<(String, Vec<f64>)>,
     /// The mass-ratio families.
     pub families: Vec<FrfFamily>,
+    /// The bare building's natural frequencies, Hz.
+    pub natural_frequencies_hz: Vec<f64>,
+    /// The scenario's mass ratio of each absorber given by one: (absorber, 1-based; μ).
+    pub mass_ratios: Vec<(usize, f64)>,
+    /// Whether the figures' amplitude axis is logarithmic.
+    pub log_amplitude: bool,
 }
 
 /// The small-angle frequency response of the building with `absorbers` at the response floor.
@@ -172,5 +178,16 @@ pub(crate) fn frf_inner(scenario: &Scenario, records: &[GroundMotion]) -> Result
         bare,
         designs,
         families,
+        natural_frequencies_hz: scenario.building.modes().frequencies_hz(),
+        mass_ratios: scenario
+            .absorbers
+            .iter()
+            .enumerate()
+            .filter_map(|(i, a)| match a.mass {
+                MassSpec::Ratio(mu) => Some((i + 1, mu)),
+                _ => None,
+            })
+            .collect(),
+        log_amplitude: r.frf_log_amplitude,
     })
 }

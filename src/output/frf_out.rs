@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use super::svg::{line_chart, Chart, Series};
+use super::figure::{self, subscript, Axis, Figure, Line, Mark, Markers, Panel, Plot};
 use crate::app::FrfReport;
 use crate::error::{Error, Result};
 
@@ -23,57 +23,109 @@ fn columns_csv(name: &str, header: &[String], columns: &[&[f64]]) -> Result<Vec<
     w.into_inner().map_err(|e| Error::output(name, e))
 }
 
+/// The FRF panel of `curves` (bare building first), with the bare building's natural
+/// frequencies marked.
+fn frf_panel(r: &FrfReport, curves: Vec<(String, &[f64])>) -> Panel {
+    let f = &r.frequencies_hz;
+    let lines = curves
+        .into_iter()
+        .map(|(name, y)| Line { name, x: f.clone(), y: y.to_vec(), markers: Markers::Spread(16) })
+        .collect();
+    let marks = r
+        .natural_frequencies_hz
+        .iter()
+        .enumerate()
+        .map(|(k, &fk)| Mark { axis: Axis::X, at: fk, label: format!("f{} = {fk:.3} Hz", subscript(k + 1)) })
+        .collect();
+    Panel {
+        x_label: "frequency f (Hz)".into(),
+        y_label: format!("amplitude ratio |X{}| / |X_g| (-)", subscript(r.response_floor)),
+        y_log: r.log_amplitude,
+        lines,
+        marks,
+        ..Panel::default()
+    }
+}
+
+/// "μ₂ = 0.052 held" for the absorbers other than `varied` (1-based) given by mass ratio.
+fn held(r: &FrfReport, varied: usize) -> String {
+    let others: Vec<String> = r
+        .mass_ratios
+        .iter()
+        .filter(|(a, _)| *a != varied)
+        .map(|(a, mu)| format!("μ{} = {mu}", subscript(*a)))
+        .collect();
+    if others.is_empty() {
+        String::new()
+    } else {
+        format!(", {} held", others.join(", "))
+    }
+}
+
 /// Every file of an FRF report: (path, bytes).
 pub fn frf_files(r: &FrfReport) -> Result<Vec<(String, Vec<u8>)>> {
     let f = &r.frequencies_hz;
-    let floor = r.response_floor;
-    let y_label = format!("floor {floor} amplitude ratio |X_abs / X_g| (-)");
     let mut files = Vec::new();
     let mut header = vec!["frequency_hz".to_string(), "bare_building".to_string()];
     header.extend(r.designs.iter().map(|(l, _)| l.clone()));
     let mut cols: Vec<&[f64]> = vec![f, &r.bare];
     cols.extend(r.designs.iter().map(|(_, c)| c.as_slice()));
     files.push(("frf.csv".to_string(), columns_csv("frf.csv", &header, &cols)?));
-    let mut series = vec![Series { name: "bare building".into(), x: f, y: &r.bare }];
-    series.extend(r.designs.iter().map(|(l, c)| Series { name: l.clone(), x: f, y: c }));
-    let chart = Chart {
-        title: "Amplitude ratio of the small-angle system (paper Fig. 8)",
-        x_label: "frequency (Hz)",
-        y_label: &y_label,
-    };
-    files.push(("frf.svg".to_string(), line_chart(&chart, &series).into_bytes()));
+    let mut curves = vec![("bare building".to_string(), r.bare.as_slice())];
+    curves.extend(r.designs.iter().map(|(l, c)| (l.clone(), c.as_slice())));
+    let title = format!("Floor {} amplitude ratio, small-angle model: bare and each design", r.response_floor);
+    files.extend(figure::files("frf", &Plot::Lines(Figure { title, panels: vec![frf_panel(r, curves)] }))?);
     for fam in &r.families {
         let stem = format!("frf_mu{}_{}", fam.absorber, fam.method.label());
         let labels: Vec<String> = fam.mass_ratios.iter().map(|m| format!("mu{}={m:.4}", fam.absorber)).collect();
+        let names: Vec<String> =
+            fam.mass_ratios.iter().map(|m| format!("μ{} = {m:.4}", subscript(fam.absorber))).collect();
         let mut header = vec!["frequency_hz".to_string(), "bare_building".to_string()];
         header.extend(labels.iter().cloned());
         let mut cols: Vec<&[f64]> = vec![f, &r.bare];
         cols.extend(fam.curves.iter().map(|c| c.as_slice()));
         files.push((format!("{stem}.csv"), columns_csv(&stem, &header, &cols)?));
-        let mut series = vec![Series { name: "bare building".into(), x: f, y: &r.bare }];
-        series.extend(labels.iter().zip(&fam.curves).map(|(l, c)| Series { name: l.clone(), x: f, y: c }));
-        let title = format!("{} design as mu{} varies (paper Figs. 9-12)", fam.method.label(), fam.absorber);
-        let chart = Chart { title: &title, x_label: "frequency (Hz)", y_label: &y_label };
-        files.push((format!("{stem}.svg"), line_chart(&chart, &series).into_bytes()));
+        let mut curves = vec![("bare building".to_string(), r.bare.as_slice())];
+        curves.extend(names.iter().cloned().zip(fam.curves.iter().map(|c| c.as_slice())));
+        let title = format!(
+            "Floor {} amplitude ratio as μ{} varies, {} design{}",
+            r.response_floor,
+            subscript(fam.absorber),
+            fam.method.label(),
+            held(r, fam.absorber)
+        );
+        files.extend(figure::files(&stem, &Plot::Lines(Figure { title, panels: vec![frf_panel(r, curves)] }))?);
         if fam.histories.iter().any(|h| !h.is_empty()) {
             let stem = format!("ga_history_mu{}", fam.absorber);
             let gens: Vec<Vec<f64>> =
                 fam.histories.iter().map(|h| h.iter().map(|g| g.index as f64).collect()).collect();
             let best: Vec<Vec<f64>> = fam.histories.iter().map(|h| h.iter().map(|g| g.best_cost).collect()).collect();
+            let mean: Vec<Vec<f64>> = fam.histories.iter().map(|h| h.iter().map(|g| g.mean_cost).collect()).collect();
             let longest = gens.iter().max_by_key(|g| g.len()).cloned().unwrap_or_default();
             let mut header = vec!["generation".to_string()];
             header.extend(labels.iter().map(|l| format!("best_cost_{l}")));
+            header.extend(labels.iter().map(|l| format!("mean_cost_{l}")));
             let mut cols: Vec<&[f64]> = vec![&longest];
             cols.extend(best.iter().map(|b| b.as_slice()));
+            cols.extend(mean.iter().map(|b| b.as_slice()));
             files.push((format!("{stem}.csv"), columns_csv(&stem, &header, &cols)?));
-            let series: Vec<Series> = labels
-                .iter()
-                .zip(gens.iter().zip(&best))
-                .map(|(l, (g, b))| Series { name: l.clone(), x: g, y: b })
-                .collect();
-            let title = format!("GA cost history per generation as mu{} varies (paper Fig. 13)", fam.absorber);
-            let chart = Chart { title: &title, x_label: "generation", y_label: "best cost, paper Eq. 16 (-)" };
-            files.push((format!("{stem}.svg"), line_chart(&chart, &series).into_bytes()));
+            let mut lines = Vec::new();
+            for (name, (g, (b, m))) in names.iter().zip(gens.iter().zip(best.iter().zip(&mean))) {
+                lines.push(Line { name: format!("{name}, best"), x: g.clone(), y: b.clone(), markers: Markers::All });
+                lines.push(Line { name: format!("{name}, mean"), x: g.clone(), y: m.clone(), markers: Markers::None });
+            }
+            let panel = Panel {
+                x_label: "generation (-)".into(),
+                y_label: "cost: weighted peak amplitude ratio (-)".into(),
+                lines,
+                ..Panel::default()
+            };
+            let title = format!(
+                "Genetic-algorithm cost per generation as μ{} varies{}",
+                subscript(fam.absorber),
+                held(r, fam.absorber)
+            );
+            files.extend(figure::files(&stem, &Plot::Lines(Figure { title, panels: vec![panel] }))?);
         }
     }
     Ok(files)

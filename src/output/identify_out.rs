@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use serde_json::json;
 
-use super::svg::{line_chart, Chart, Series};
+use super::figure::{self, subscript, Axis, Figure, Line, Mark, Markers, Panel, Plot};
 use crate::error::{Error, Result};
 use crate::identify::Identification;
 use crate::numbers::sci;
@@ -59,22 +59,31 @@ pub fn identify_files(id: &Identification) -> Result<Vec<(String, Vec<u8>)>> {
     let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
     let (f, meas, init, fitted) =
         (pick(&id.frequencies_hz), pick(&id.measured), pick(&id.model_initial), pick(&id.model_fitted));
-    let series = vec![
-        Series { name: "measured (H1)".into(), x: &f, y: &meas },
-        Series { name: "model, initial".into(), x: &f, y: &init },
-        Series { name: "model, fitted".into(), x: &f, y: &fitted },
-    ];
-    let y_label = format!("floor {} amplitude ratio |A_floor / A_base| (-)", id.settings.floor);
-    let chart = Chart {
-        title: "Measured and model amplitude ratios (paper Fig. 18)",
-        x_label: "frequency (Hz)",
-        y_label: &y_label,
+    let line = |name: &str, y: Vec<f64>, markers| Line { name: name.into(), x: f.clone(), y, markers };
+    let panel = Panel {
+        x_label: "frequency f (Hz)".into(),
+        y_label: format!(
+            "floor {} amplitude ratio |A{}| / |A_base| (-)",
+            id.settings.floor,
+            subscript(id.settings.floor)
+        ),
+        y_log: true,
+        lines: vec![
+            line("measured (H1 estimate)", meas, Markers::All),
+            line("model, initial", init, Markers::None),
+            line("model, fitted", fitted, Markers::None),
+        ],
+        marks: vec![
+            Mark { axis: Axis::X, at: id.settings.band_hz.0, label: "fit band".into() },
+            Mark { axis: Axis::X, at: id.settings.band_hz.1, label: "fit band".into() },
+        ],
+        ..Panel::default()
     };
-    Ok(vec![
-        ("amplitude_ratio.csv".into(), amplitude_ratio_csv(id)?),
-        ("identify.json".into(), identify_json(id)?),
-        ("amplitude_ratio.svg".into(), line_chart(&chart, &series).into_bytes()),
-    ])
+    let title = format!("Measured and model amplitude ratios at floor {}, before and after the fit", id.settings.floor);
+    let mut files =
+        vec![("amplitude_ratio.csv".into(), amplitude_ratio_csv(id)?), ("identify.json".into(), identify_json(id)?)];
+    files.extend(figure::files("amplitude_ratio", &Plot::Lines(Figure { title, panels: vec![panel] }))?);
+    Ok(files)
 }
 
 /// The printed summary: each parameter before and after, with its standard error.

@@ -3,6 +3,7 @@
 
 mod csv_out;
 mod design_out;
+pub mod figure;
 mod folder;
 mod frf_out;
 mod identify_out;
@@ -28,6 +29,44 @@ use std::path::{Path, PathBuf};
 
 use crate::app::{DesignComparison, FrfReport, RunReport};
 use crate::error::Result;
+
+/// A record as a title names it: a built-in record by its event and station, a file by its
+/// name, with the component where the file states one.
+pub(crate) fn record_title(spec: &crate::scenario::RecordSpec) -> String {
+    use crate::scenario::RecordSource;
+    match &spec.source {
+        RecordSource::BuiltIn(b) => {
+            let event = b.description.split(':').next().unwrap_or(b.description);
+            let column = spec.options.column.unwrap_or(b.column);
+            let component = b
+                .description
+                .split(':')
+                .nth(1)
+                .and_then(|c| c.split(',').find(|part| part.trim().starts_with(&format!("column {column}"))));
+            match component {
+                Some(c) => format!("{event}, {}", c.trim().trim_start_matches(&format!("column {column}")).trim()),
+                None => event.to_string(),
+            }
+        }
+        _ => spec.name.clone(),
+    }
+}
+
+/// "<record>, scale s" for a title.
+pub(crate) fn under(spec: &crate::scenario::RecordSpec, scale: f64) -> String {
+    format!("{}, scale {}", record_title(spec), crate::numbers::show(scale))
+}
+
+/// The J1 axis label for `scenario`'s response floor.
+pub(crate) fn j1_label(scenario: &crate::scenario::Scenario) -> String {
+    let r = figure::subscript(scenario.analysis.response_floor);
+    format!("J1 = max|x{r}| / max|x{r}| without absorbers (-)")
+}
+
+/// The J1 = 1 reference line (the absorbers change nothing).
+pub(crate) fn no_change() -> figure::Mark {
+    figure::Mark { axis: figure::Axis::Y, at: 1.0, label: "J1 = 1: no reduction".into() }
+}
 
 /// Writes `summary.json` and one `<record>.csv` per record into `out`; returns the paths.
 pub fn write_run(report: &RunReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use super::svg::{line_chart, Chart, Series};
+use super::figure::{self, subscript, Axis, Figure, Line, Mark, Markers, Panel, Plot};
 use crate::app::SpectrumReport;
 use crate::error::{Error, Result};
 use crate::numbers::sci;
@@ -34,28 +34,37 @@ pub fn spectrum_csv(r: &SpectrumReport) -> Result<Vec<u8>> {
     w.into_inner().map_err(|e| Error::output("spectrum.csv", e))
 }
 
-/// Every file of `seismic spectrum`: the CSV and `spectrum_psa.svg`.
+/// Every file of `seismic spectrum`: the CSV and `spectrum_psa.svg` / `.png`.
 pub fn spectrum_files(r: &SpectrumReport) -> Result<Vec<(String, Vec<u8>)>> {
-    let psa: Vec<Vec<f64>> = r.records.iter().map(|rec| rec.spectrum.psa_g()).collect();
     let periods = r.records.first().map_or(&[][..], |rec| rec.spectrum.periods_s.as_slice());
-    let top = psa.iter().flatten().copied().fold(0.0, f64::max);
-    let marks: Vec<[f64; 2]> = r.building_periods_s.iter().map(|t| [*t, *t]).collect();
-    let span = [0.0, top];
-    let mut series: Vec<Series> =
-        r.records.iter().zip(&psa).map(|(rec, y)| Series { name: rec.name.clone(), x: periods, y }).collect();
-    series.extend(marks.iter().enumerate().map(|(k, x)| Series {
-        name: format!("T{} = {:.3} s", k + 1, x[0]),
-        x,
-        y: &span,
-    }));
+    let lines = r
+        .records
+        .iter()
+        .map(|rec| Line {
+            name: format!("{} (scale {})", rec.name, crate::numbers::show(rec.scale)),
+            x: periods.to_vec(),
+            y: rec.spectrum.psa_g(),
+            markers: Markers::None,
+        })
+        .collect();
+    let marks = r
+        .building_periods_s
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| Mark { axis: Axis::X, at: t, label: format!("T{} = {t:.3} s", subscript(k + 1)) })
+        .collect();
     let damping = r.records.first().map_or(0.05, |rec| rec.spectrum.damping);
-    let title =
-        format!("Pseudo-acceleration spectra, {:.0} % damping, with the building's natural periods", damping * 100.0);
-    let chart = Chart { title: &title, x_label: "period T (s)", y_label: "PSA (g)" };
-    Ok(vec![
-        ("spectrum.csv".into(), spectrum_csv(r)?),
-        ("spectrum_psa.svg".into(), line_chart(&chart, &series).into_bytes()),
-    ])
+    let title = format!("Pseudo-acceleration spectra at ζ = {} %, and the building's natural periods", damping * 100.0);
+    let panel = Panel {
+        x_label: "period T (s)".into(),
+        y_label: "pseudo-spectral acceleration PSA (g)".into(),
+        lines,
+        marks,
+        ..Panel::default()
+    };
+    let mut files = vec![("spectrum.csv".into(), spectrum_csv(r)?)];
+    files.extend(figure::files("spectrum_psa", &Plot::Lines(Figure { title, panels: vec![panel] }))?);
+    Ok(files)
 }
 
 /// The printed summary: per record its PGA, the PSA at each natural period and the spectrum's peak.

@@ -6,7 +6,8 @@ use std::path::Path;
 
 use serde_json::json;
 
-use super::svg::{heat_map, line_chart, Chart, Series};
+use super::figure::{self, subscript, Figure, HeatMap, Line, Markers, Panel, Plot};
+use super::{j1_label, no_change, record_title, under};
 use crate::error::{Error, Result};
 use crate::scenario::{Scenario, SweepMode};
 use crate::sweep::SweepRow;
@@ -173,12 +174,17 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                 }
                 files.push((format!("j1_pivot_{record}_{design}{suffix}.csv"), text.into_bytes()));
                 if grid {
-                    let title = format!("J1 under {record} ({design} design)");
-                    let chart = Chart { title: &title, x_label: "mu2 (-)", y_label: "mu1 (-)" };
-                    files.push((
-                        format!("j1_heatmap_{record}_{design}{suffix}.svg"),
-                        heat_map(&chart, &mu2, &mu1, &cells).into_bytes(),
-                    ));
+                    let heat = HeatMap {
+                        title: format!("J1 over μ₁ × μ₂, {design} design: {}", under(spec, scale)),
+                        x_label: "mass ratio μ₂ (-)".into(),
+                        y_label: "mass ratio μ₁ (-)".into(),
+                        x: mu2.clone(),
+                        y: mu1.clone(),
+                        cells: cells.clone(),
+                        centre: 1.0,
+                        value_label: "J1 (-): below 1 the absorbers reduce the peak".into(),
+                    };
+                    files.extend(figure::files(&format!("j1_heatmap_{record}_{design}{suffix}"), &Plot::Heat(heat))?);
                 }
                 let sel: Vec<&SweepRow> = select(rows, record, design, scale).collect();
                 let best = sel
@@ -195,47 +201,73 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
             if scenario.sweep.mode == SweepMode::Lines {
                 for (absorber, _) in &scenario.sweep.ratios {
                     let line = format!("mu{}", absorber + 1);
-                    let curves: Vec<(String, Vec<f64>, Vec<f64>)> = designs
+                    let varied = absorber + 1;
+                    let mut held = String::new();
+                    let lines: Vec<Line> = designs
                         .iter()
                         .map(|d| {
                             let sel: Vec<&SweepRow> =
                                 select(rows, record, d, scale).filter(|r| r.line == line).collect();
-                            let x = sel
-                                .iter()
-                                .map(|r| if *absorber == 0 { r.mu1 } else { r.mu2 }.unwrap_or(f64::NAN))
-                                .collect();
-                            let y = sel.iter().map(|r| r.j1.unwrap_or(f64::NAN)).collect();
-                            (d.to_string(), x, y)
+                            let mu = |r: &SweepRow, a: usize| if a == 0 { r.mu1 } else { r.mu2 };
+                            if let Some(m) = sel.first().and_then(|r| mu(r, 1 - absorber)) {
+                                held = format!(" (μ{} = {m} held)", subscript(2 - absorber));
+                            }
+                            Line {
+                                name: format!("{d} design"),
+                                x: sel.iter().map(|r| mu(r, *absorber).unwrap_or(f64::NAN)).collect(),
+                                y: sel.iter().map(|r| r.j1.unwrap_or(f64::NAN)).collect(),
+                                markers: Markers::All,
+                            }
                         })
                         .collect();
-                    let series: Vec<Series> = curves.iter().map(|(n, x, y)| Series { name: n.clone(), x, y }).collect();
-                    let title = format!("J1 against {line} under {record} (paper Figs. 14-15)");
-                    let x_label = format!("{line} (-)");
-                    let r = scenario.analysis.response_floor;
-                    let y_label = format!("J1 = max|x{r}| / max|x{r} uncontrolled| (-)");
-                    let chart = Chart { title: &title, x_label: &x_label, y_label: &y_label };
-                    files.push((format!("j1_{line}_{record}{suffix}.svg"), line_chart(&chart, &series).into_bytes()));
+                    let panel = Panel {
+                        x_label: format!("mass ratio μ{} (-)", subscript(varied)),
+                        y_label: j1_label(scenario),
+                        lines,
+                        marks: vec![no_change()],
+                        ..Panel::default()
+                    };
+                    let title = format!("J1 against μ{}{held}: {}", subscript(varied), under(spec, scale));
+                    let figure = Plot::Lines(Figure { title, panels: vec![panel] });
+                    files.extend(figure::files(&format!("j1_{line}_{record}{suffix}"), &figure)?);
                 }
             }
         }
         if scenario.sweep.scales.len() > 1 {
             let first = rows.iter().find(|r| r.record == record).map(|r| r.point).unwrap_or(0);
-            let curves: Vec<(String, Vec<f64>, Vec<f64>)> = designs
+            let mut at = String::new();
+            let lines: Vec<Line> = designs
                 .iter()
                 .map(|d| {
                     let sel: Vec<&SweepRow> =
                         rows.iter().filter(|r| r.record == record && r.design == *d && r.point == first).collect();
-                    (
-                        d.to_string(),
-                        sel.iter().map(|r| r.scale).collect(),
-                        sel.iter().map(|r| r.j1.unwrap_or(f64::NAN)).collect(),
-                    )
+                    if let Some(r) = sel.first() {
+                        let parts: Vec<String> = [(1, r.mu1), (2, r.mu2)]
+                            .iter()
+                            .filter_map(|(k, m)| m.map(|m| format!("μ{} = {m}", subscript(*k))))
+                            .collect();
+                        at = parts.join(", ");
+                    }
+                    Line {
+                        name: format!("{d} design"),
+                        x: sel.iter().map(|r| r.scale).collect(),
+                        y: sel.iter().map(|r| r.j1.unwrap_or(f64::NAN)).collect(),
+                        markers: Markers::All,
+                    }
                 })
                 .collect();
-            let series: Vec<Series> = curves.iter().map(|(n, x, y)| Series { name: n.clone(), x, y }).collect();
-            let title = format!("J1 against record scale under {record}, point {first}");
-            let chart = Chart { title: &title, x_label: "record scale (-)", y_label: "J1 (-)" };
-            files.push((format!("j1_scale_{record}.svg"), line_chart(&chart, &series).into_bytes()));
+            let panel = Panel {
+                x_label: "record scale factor (-)".into(),
+                y_label: j1_label(scenario),
+                lines,
+                marks: vec![no_change()],
+                ..Panel::default()
+            };
+            let title = format!("J1 against the record's scale at {at}: {}", record_title(spec));
+            files.extend(figure::files(
+                &format!("j1_scale_{record}"),
+                &Plot::Lines(Figure { title, panels: vec![panel] }),
+            )?);
         }
     }
     let failed = rows.iter().filter(|r| !r.is_ok()).count();

@@ -21,6 +21,7 @@ pub(crate) struct RawDesign {
     pub(crate) frf_max_hz: Option<f64>,
     pub(crate) frf_points: Option<usize>,
     pub(crate) family_multipliers: Option<Vec<f64>>,
+    pub(crate) frf_amplitude: Option<String>,
 }
 
 /// What `seismic design` and `seismic frf` compare and plot.
@@ -34,6 +35,9 @@ pub struct DesignReport {
     pub frf_points: usize,
     /// Multipliers of the reference mass ratios for the FRF families (paper Figs. 9-12).
     pub family_multipliers: Vec<f64>,
+    /// Whether the FRF figures' amplitude axis is logarithmic (`frf_amplitude = "log"`, the
+    /// default) or linear (`"linear"`).
+    pub frf_log_amplitude: bool,
 }
 
 pub(crate) fn ordered_pair(key: &str, p: [f64; 2]) -> std::result::Result<(f64, f64), String> {
@@ -152,5 +156,10 @@ pub(crate) fn design(d: RawDesign) -> std::result::Result<(DesignSettings, Desig
     if let Some(m) = methods.iter().enumerate().find(|(i, m)| methods[..*i].contains(m)).map(|(_, m)| m) {
         return Err(format!("methods lists {:?} twice", m.label()));
     }
-    Ok((s, DesignReport { methods, frf_max_hz, frf_points, family_multipliers }))
+    let frf_log_amplitude = match d.frf_amplitude.as_deref() {
+        None | Some("log") => true,
+        Some("linear") => false,
+        Some(other) => return Err(format!("frf_amplitude = {other:?}: give \"log\" or \"linear\"")),
+    };
+    Ok((s, DesignReport { methods, frf_max_hz, frf_points, family_multipliers, frf_log_amplitude }))
 }
