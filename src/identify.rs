@@ -91,6 +91,8 @@ pub struct Fitted {
 /// Everything `seismic identify` computed.
 #[derive(Debug, Clone)]
 pub struct Identification {
+    /// Scenario name.
+    pub scenario: String,
     /// Settings used.
     pub settings: Settings,
     /// Frequencies of the estimate, Hz.
@@ -433,6 +435,7 @@ pub fn identify(scenario: &Scenario, s: &Settings, m: &Measurement) -> Result<Id
         }
     }
     Ok(Identification {
+        scenario: scenario.name.clone(),
         warnings,
         settings: s.clone(),
         model_initial: model.curve(s.floor, &est.frequencies_hz)?,

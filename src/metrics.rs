@@ -97,6 +97,11 @@ pub struct History {
     pub floor_abs_acc_m_s2: Vec<f64>,
     /// Floor count (row length of `floor_abs_acc_m_s2`).
     pub floor_count: usize,
+    /// Each absorber's signed stroke (its kind's [`StrokeMeasure`]: rad for an angle, m
+    /// otherwise), one row of `absorber_count` per time.
+    pub strokes: Vec<f64>,
+    /// Absorber count (row length of `strokes`).
+    pub absorber_count: usize,
 }
 
 impl History {
@@ -108,6 +113,11 @@ impl History {
     /// Absolute acceleration of floor `floor` (0-based) at sample `i`, m/s².
     pub fn floor_abs_acc(&self, i: usize, floor: usize) -> f64 {
         self.floor_abs_acc_m_s2[i * self.floor_count + floor]
+    }
+
+    /// Stroke of absorber `absorber` (0-based) at sample `i` (rad or m).
+    pub fn stroke(&self, i: usize, absorber: usize) -> f64 {
+        self.strokes[i * self.absorber_count + absorber]
     }
 }
 
@@ -138,6 +148,7 @@ impl ResponseRecorder {
             absorber_measures: layout.absorbers.iter().map(|(a, _)| a.stroke_measure()).collect(),
         };
         let floors = layout.floors;
+        let absorber_count = layout.absorbers.len();
         Self {
             layout,
             peaks,
@@ -145,7 +156,7 @@ impl ResponseRecorder {
             count: 0,
             keep_every,
             until_kept: 0,
-            history: History { dof_count: dofs, floor_count: floors, ..History::default() },
+            history: History { dof_count: dofs, floor_count: floors, absorber_count, ..History::default() },
         }
     }
 
@@ -201,6 +212,7 @@ impl Recorder for ResponseRecorder {
                 self.history.ground_m_s2.push(a_g);
                 self.history.q.extend_from_slice(s.q);
                 self.history.floor_abs_acc_m_s2.extend(s.a[..nf].iter().map(|a| a + a_g));
+                self.history.strokes.extend(self.layout.absorbers.iter().map(|(d, at)| d.device().stroke(at, s.q)));
                 self.until_kept = k;
             }
             self.until_kept -= 1;

@@ -145,6 +145,8 @@ fn recordings(specs: &[RecordSpec], results: &[RecordResult]) -> Vec<Recording> 
 pub struct RecordResult {
     /// Record name.
     pub name: String,
+    /// The record as a title names it (event, station, component where known).
+    pub title: String,
     /// Where it came from.
     pub source: String,
     /// What its file says about it (format, station, component, units, stated peak).
@@ -334,6 +336,7 @@ fn run_record(
     warnings.extend(crate::plausibility::run_warnings(ground, a.step_s, step_s, p.energy_balance_error));
     Ok(RecordResult {
         name: spec.name.clone(),
+        title: spec.title(),
         source: source_label(spec),
         meta: ground.meta().clone(),
         samples: ground.samples_m_s2().len(),

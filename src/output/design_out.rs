@@ -8,6 +8,7 @@ use crate::app::{DesignComparison, PAPER_GA};
 use crate::design::optim::Generation;
 use crate::design::{Design, DesignedAbsorber};
 
+use super::figure::{self, Figure, Line, Markers, Panel, Plot};
 use crate::error::{Error, Result};
 
 /// One row of the Table 3 layout: name, unit, and a value per column.
@@ -178,4 +179,21 @@ pub fn ga_history_csv(history: &[Generation]) -> Result<Vec<u8>> {
             .map_err(fail)?;
     }
     w.into_inner().map_err(|e| Error::output("ga_history.csv", e))
+}
+
+/// The GA's best and mean cost per generation of the `label` design (`ga_history.svg`, `.png`).
+pub fn ga_history_figure(label: &str, history: &[Generation]) -> Result<Vec<(String, Vec<u8>)>> {
+    let generations: Vec<f64> = history.iter().map(|g| g.index as f64).collect();
+    let line = |name: &str, y: Vec<f64>, markers| Line { name: name.into(), x: generations.clone(), y, markers };
+    let panel = Panel {
+        x_label: "generation (-)".into(),
+        y_label: "cost: weighted peak amplitude ratio (-)".into(),
+        lines: vec![
+            line("best of the population", history.iter().map(|g| g.best_cost).collect(), Markers::All),
+            line("population mean", history.iter().map(|g| g.mean_cost).collect(), Markers::None),
+        ],
+        ..Panel::default()
+    };
+    let title = format!("Genetic-algorithm cost per generation, {label} design");
+    figure::files("ga_history", &Plot::Lines(Figure { title, panels: vec![panel] }))
 }

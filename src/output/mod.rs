@@ -6,11 +6,12 @@ mod design_out;
 pub mod figure;
 mod folder;
 mod frf_out;
+mod history_plot;
 mod identify_out;
 pub mod journal;
 mod json;
+mod report;
 mod spectrum_out;
-pub mod svg;
 mod sweep_out;
 mod table;
 
@@ -24,37 +25,16 @@ pub use sweep_out::{read_shard, read_sweep_table, sweep_files, sweep_table, swee
 pub use table::run_table;
 
 pub use folder::OutputDir;
+pub use report::report_html;
 
 use std::path::{Path, PathBuf};
 
 use crate::app::{DesignComparison, FrfReport, RunReport};
 use crate::error::Result;
 
-/// A record as a title names it: a built-in record by its event and station, a file by its
-/// name, with the component where the file states one.
-pub(crate) fn record_title(spec: &crate::scenario::RecordSpec) -> String {
-    use crate::scenario::RecordSource;
-    match &spec.source {
-        RecordSource::BuiltIn(b) => {
-            let event = b.description.split(':').next().unwrap_or(b.description);
-            let column = spec.options.column.unwrap_or(b.column);
-            let component = b
-                .description
-                .split(':')
-                .nth(1)
-                .and_then(|c| c.split(',').find(|part| part.trim().starts_with(&format!("column {column}"))));
-            match component {
-                Some(c) => format!("{event}, {}", c.trim().trim_start_matches(&format!("column {column}")).trim()),
-                None => event.to_string(),
-            }
-        }
-        _ => spec.name.clone(),
-    }
-}
-
 /// "<record>, scale s" for a title.
 pub(crate) fn under(spec: &crate::scenario::RecordSpec, scale: f64) -> String {
-    format!("{}, scale {}", record_title(spec), crate::numbers::show(scale))
+    format!("{}, scale {}", spec.title(), crate::numbers::show(scale))
 }
 
 /// The J1 axis label for `scenario`'s response floor.
@@ -73,35 +53,37 @@ pub fn write_run(report: &RunReport, out: &mut OutputDir) -> Result<Vec<PathBuf>
     let mut files = vec![("summary.json".to_string(), summary_json(report)?)];
     for (i, r) in report.records.iter().enumerate() {
         files.push((format!("{}.csv", r.name), history_csv(report, i)?));
+        files.extend(history_plot::history_figures(report, i)?);
     }
-    out.commit("run", files)
+    out.commit("run", with_report("run", &report.scenario, &run_table(report), files))
 }
 
 /// Writes `design.json`, `design.csv` and, where a GA ran, `ga_history.csv` into `out`.
 pub fn write_design(c: &DesignComparison, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let mut files = vec![("design.json".to_string(), design_json(c)?), ("design.csv".to_string(), design_csv(c)?)];
-    if let Some((_, d)) = c.designs.iter().find(|(_, d)| !d.ga_history.is_empty()) {
+    if let Some((label, d)) = c.designs.iter().find(|(_, d)| !d.ga_history.is_empty()) {
         files.push(("ga_history.csv".to_string(), ga_history_csv(&d.ga_history)?));
+        files.extend(design_out::ga_history_figure(label, &d.ga_history)?);
     }
-    out.commit("design", files)
+    out.commit("design", with_report("design", &c.scenario, &design_table(c), files))
 }
 
 /// Writes the curves, families and GA histories of `seismic frf` into `out`.
 pub fn write_frf(r: &FrfReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let files = frf_files(r)?;
-    out.commit("frf", files)
+    out.commit("frf", with_report("frf", &r.scenario, &frf_summary(r), files))
 }
 
 /// Writes the amplitude ratios and fitted values of `seismic identify` into `out`.
 pub fn write_identify(id: &crate::identify::Identification, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let files = identify_files(id)?;
-    out.commit("identify", files)
+    out.commit("identify", with_report("identify", &id.scenario, &identify_table(id), files))
 }
 
 /// Writes the spectra of `seismic spectrum` into `out`.
 pub fn write_spectrum(r: &crate::app::SpectrumReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let files = spectrum_files(r)?;
-    out.commit("spectrum", files)
+    out.commit("spectrum", with_report("spectrum", &r.scenario, &spectrum_table(r), files))
 }
 
 /// Writes the sweep's table, pivots, plots and summary into `out`.
@@ -112,7 +94,19 @@ pub fn write_sweep(
     out: &mut OutputDir,
 ) -> Result<Vec<PathBuf>> {
     let files = sweep_files(scenario, rows, fingerprint)?;
-    out.commit("sweep", files)
+    out.commit("sweep", with_report("sweep", &scenario.name, &sweep_table(scenario, rows), files))
+}
+
+/// `files` and their `report.html`.
+fn with_report(
+    command: &str,
+    scenario: &str,
+    summary: &str,
+    mut files: Vec<(String, Vec<u8>)>,
+) -> Vec<(String, Vec<u8>)> {
+    let page = report_html(command, scenario, summary, &files);
+    files.push(("report.html".to_string(), page));
+    files
 }
 
 /// True when a file named `name` in an output folder may be written by some command for
@@ -125,7 +119,10 @@ pub fn may_be_written(name: &str, scenario: &crate::scenario::Scenario) -> bool 
     let bookkeeping = name == folder::LOCK_FILE || name == journal::JOURNAL_FILE || name.starts_with(".seismic-");
     bookkeeping
         || (output_kind && crate::scenario::is_reserved_record_name(&stem))
-        || scenario.records.iter().any(|r| name == format!("{}.csv", r.name))
+        || scenario.records.iter().any(|r| {
+            name == format!("{}.csv", r.name)
+                || (name.starts_with(&format!("{}_", r.name)) && ["svg", "png"].contains(&ext.as_str()))
+        })
 }
 
 /// Refuses, before any work, an output folder `dir` in which an output of `scenario` could

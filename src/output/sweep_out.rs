@@ -7,7 +7,7 @@ use std::path::Path;
 use serde_json::json;
 
 use super::figure::{self, subscript, Figure, HeatMap, Line, Markers, Panel, Plot};
-use super::{j1_label, no_change, record_title, under};
+use super::{j1_label, no_change, under};
 use crate::error::{Error, Result};
 use crate::scenario::{Scenario, SweepMode};
 use crate::sweep::SweepRow;
@@ -263,7 +263,7 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                 marks: vec![no_change()],
                 ..Panel::default()
             };
-            let title = format!("J1 against the record's scale at {at}: {}", record_title(spec));
+            let title = format!("J1 against the record's scale at {at}: {}", spec.title());
             files.extend(figure::files(
                 &format!("j1_scale_{record}"),
                 &Plot::Lines(Figure { title, panels: vec![panel] }),

@@ -285,6 +285,29 @@ pub struct RecordSpec {
     pub scale: f64,
 }
 
+impl RecordSpec {
+    /// The record as a figure's title names it: a built-in record by its event, station and
+    /// component; another by its name.
+    pub fn title(&self) -> String {
+        match &self.source {
+            RecordSource::BuiltIn(b) => {
+                let mut parts = b.description.splitn(2, ':');
+                let event = parts.next().unwrap_or(b.description).trim();
+                let column = format!("column {}", self.options.column.unwrap_or(b.column));
+                let component = parts
+                    .next()
+                    .and_then(|c| c.split(',').find_map(|part| part.trim().strip_prefix(column.as_str())))
+                    .map(str::trim);
+                match component {
+                    Some(c) if !c.is_empty() => format!("{event}, {c}"),
+                    _ => event.to_string(),
+                }
+            }
+            _ => self.name.clone(),
+        }
+    }
+}
+
 /// The records one `[[records]]` entry stands for: one file; every file a glob or folder
 /// matches (`files`); or the components of one recording (`components`, as file extensions
 /// or, with `columns`, as columns of one file).
