@@ -33,6 +33,7 @@ pub mod app;
 pub mod design;
 pub mod error;
 pub mod input;
+pub mod interrupt;
 pub mod metrics;
 pub mod model;
 pub mod numbers;

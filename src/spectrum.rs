@@ -47,9 +47,13 @@ pub fn log_periods(lo_s: f64, hi_s: f64, count: usize) -> Vec<f64> {
     (0..count).map(|i| crate::numbers::tidy((a + (b - a) * i as f64 / (count - 1) as f64).exp())).collect()
 }
 
-/// The spectrum of `ground` at `periods_s` and damping ratio `damping`.
+/// The spectrum of `ground` at `periods_s` and damping ratio `damping` (NaN at the periods left
+/// when the job is [interrupted](crate::interrupt)).
 pub fn spectrum(ground: &GroundMotion, periods_s: &[f64], damping: f64) -> Spectrum {
-    let sd_m = periods_s.iter().map(|&t| peak_displacement_m(ground, t, damping)).collect();
+    let sd_m = periods_s
+        .iter()
+        .map(|&t| if crate::interrupt::requested() { f64::NAN } else { peak_displacement_m(ground, t, damping) })
+        .collect();
     Spectrum { periods_s: periods_s.to_vec(), damping, sd_m }
 }
 

@@ -68,10 +68,58 @@ Progress = Callable[[int, int], None]
 _EXACT: Dict[str, str] = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
 
 
-def _frame(text: str) -> pd.DataFrame:
+def _frame(text: str, text_columns: Sequence[str] = ()) -> pd.DataFrame:
     """A CSV the library wrote, read back without rounding (its numbers are shortest round-trip;
-    pandas 3 reads them so by default and deprecates the option)."""
-    return pd.read_csv(io.StringIO(text), **_EXACT)
+    pandas 3 reads them so by default and deprecates the option). ``text_columns`` are kept as
+    written (a record named "NA" or "0143" stays so; empty stays ""); the others are numbers,
+    empty cells NaN."""
+    if not text_columns:
+        return pd.read_csv(io.StringIO(text), **_EXACT)
+    frame = pd.read_csv(io.StringIO(text), dtype={c: str for c in text_columns}, keep_default_na=False, **_EXACT)
+    for column in frame.columns:
+        if column not in text_columns and frame[column].dtype == object:
+            frame[column] = pd.to_numeric(frame[column].replace("", np.nan))
+    return frame
+
+
+#: The text columns of the sweep's J1 table.
+SWEEP_TEXT_COLUMNS = ("line", "record", "design", "status", "warnings", "source")
+
+
+class _NotToml(Exception):
+    """A value TOML cannot hold, with its dotted key."""
+
+
+def _toml_value(value: Any, key: str) -> Any:
+    """``value`` as JSON-able plain data (numpy scalars and arrays converted); raises
+    :class:`_NotToml` naming ``key`` for a value TOML has no form for."""
+    name = key or "the scenario"
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    elif isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, dict):
+        out = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise _NotToml(f"{name}: key {k!r} is not a string")
+            out[k] = _toml_value(v, f"{key}.{k}" if key else k)
+        return out
+    if isinstance(value, (list, tuple)):
+        return [_toml_value(v, f"{key}[{i}]") for i, v in enumerate(value)]
+    if value is None:
+        raise _NotToml(f"{name} is None: TOML has no null; leave the key out for its default")
+    if isinstance(value, bool) or isinstance(value, str):
+        return value
+    if isinstance(value, int):
+        if not -(2**63) <= value < 2**63:
+            raise _NotToml(f"{name} = {value} is beyond TOML's 64-bit integers")
+        return value
+    if isinstance(value, float):
+        if not np.isfinite(value):
+            raise _NotToml(f"{name} = {value} is not a finite number")
+        return value
+    raise _NotToml(f"{name}: a {type(value).__name__} is not a TOML value (give numbers, strings, lists or dicts)")
 
 
 class Scenario:
@@ -101,14 +149,19 @@ class Scenario:
     @classmethod
     def from_dict(cls, d: Dict[str, Any], path: "str | os.PathLike[str]" = "<dict>") -> "Scenario":
         """Validates a dict of the TOML schema (``{"name": ..., "absorbers": [{...}], ...}``);
-        ``path`` as in :meth:`from_toml`."""
+        ``path`` as in :meth:`from_toml`. numpy scalars and arrays are taken as numbers and
+        lists; None, NaN and other values TOML cannot hold are refused, naming the key."""
+        where = os.fspath(path)
         if not isinstance(d, dict):
-            raise ScenarioError(f"{os.fspath(path)}: a scenario is a dict, not {type(d).__name__}")
+            raise ScenarioError(f"{where}: a scenario is a dict, not {type(d).__name__}")
         try:
-            text = json.dumps(d, allow_nan=False)
-        except (TypeError, ValueError) as e:
-            raise ScenarioError(f"{os.fspath(path)}: not expressible in TOML: {e}") from None
-        return cls(_seismic.scenario_from_json(text, os.fspath(path)))
+            plain = _toml_value(d, "")
+            text = json.dumps(plain, allow_nan=False)
+        except _NotToml as e:
+            raise ScenarioError(f"{where}: {e}") from None
+        except RecursionError:
+            raise ScenarioError(f"{where}: the dict is nested too deeply to be a scenario") from None
+        return cls(_seismic.scenario_from_json(text, where))
 
     @property
     def name(self) -> str:
@@ -149,17 +202,26 @@ class Record:
     """
 
     def __init__(self, acc: "Sequence[float] | np.ndarray", dt_s: float, units: str = "m/s2", name: str = "record"):
+        if not isinstance(name, str):
+            raise RecordError(f"name = {name!r}: give the record's name as a string")
+        if isinstance(dt_s, (bool, np.bool_)) or not isinstance(dt_s, (int, float, np.integer, np.floating)):
+            raise RecordError(f"{name}: dt_s = {dt_s!r} is not a number of seconds")
+        if not isinstance(units, str):
+            raise RecordError(f"{name}: units = {units!r}: give \"g\", \"m/s2\" or \"cm/s2\"")
+        if np.ma.isMaskedArray(acc) and np.ma.getmaskarray(acc).any():
+            raise RecordError(f"{name}: the samples are a masked array with masked values: fill or remove them first")
         try:
-            samples = np.asarray(acc, dtype=np.float64)
+            samples = np.asarray(acc)
         except (TypeError, ValueError) as e:
             raise RecordError(f"{name}: the samples are not numbers: {e}") from None
+        if samples.dtype.kind not in "iuf":
+            raise RecordError(f"{name}: the samples are not real numbers (numpy dtype {samples.dtype}): give floats")
         if samples.ndim != 1:
             raise RecordError(f"{name}: the samples must be a 1-D array, not of shape {samples.shape}")
-        try:
-            dt = float(dt_s)
-        except (TypeError, ValueError):
-            raise RecordError(f"{name}: dt_s = {dt_s!r} is not a number") from None
-        self._inner = _seismic.record_from_samples(str(name), dt, str(units), samples.tolist())
+        if samples.size > _seismic.MAX_SAMPLES:
+            raise RecordError(f"{name}: {samples.size} samples, above the limit of {_seismic.MAX_SAMPLES}")
+        data = np.ascontiguousarray(samples, dtype="<f8").tobytes()
+        self._inner = _seismic.record_from_samples(name, float(dt_s), units, data)
 
     @classmethod
     def read(
@@ -176,10 +238,18 @@ class Record:
         """Reads a record file, or a built-in record by name (``"kobe"``, ``"elcentro"``), with
         the keys of a ``[[records]]`` entry; the format is recognised from the file unless
         given."""
-        entry: Dict[str, Any] = {"file": os.fspath(file), "scale": scale}
+        shown = os.fsdecode(os.fspath(file))
+        if not shown:
+            raise RecordError("Record.read: give the file (a path, or a built-in name such as \"kobe\")")
+        if isinstance(scale, bool) or not isinstance(scale, (int, float, np.integer, np.floating)) or not np.isfinite(scale):
+            raise RecordError(f"{shown}: scale = {scale!r} must be a finite number")
+        entry: Dict[str, Any] = {"file": shown, "scale": float(scale)}
         for key, value in (("name", name), ("format", format), ("column", column), ("units", units), ("dt_s", dt_s)):
             if value is not None:
-                entry[key] = value
+                try:
+                    entry[key] = _toml_value(value, key)
+                except _NotToml as e:
+                    raise RecordError(f"{shown}: {e}") from None
         record = cls.__new__(cls)
         record._inner = _seismic.read_record(entry)
         return record
@@ -200,6 +270,11 @@ class Record:
         return self._inner.source
 
     @property
+    def format(self) -> str:
+        """The format it was read as (``"samples"`` for an array)."""
+        return self._inner.format
+
+    @property
     def acc_m_s2(self) -> np.ndarray:
         """The accelerations, m/s² (scaled as read)."""
         return np.frombuffer(self._inner.samples_bytes(), dtype="<f8").copy()
@@ -207,7 +282,7 @@ class Record:
     @property
     def time_s(self) -> np.ndarray:
         """The sample times, s."""
-        return np.arange(len(self.acc_m_s2)) * self.dt_s
+        return np.arange(len(self)) * self.dt_s
 
     @property
     def pga_m_s2(self) -> float:
@@ -215,7 +290,7 @@ class Record:
         return self._inner.pga_m_s2
 
     def __len__(self) -> int:
-        return len(self.acc_m_s2)
+        return self._inner.samples
 
     def __repr__(self) -> str:
         return f"Record(name={self.name!r}, dt_s={self.dt_s!r}, samples={len(self)}, pga_m_s2={self.pga_m_s2:.4g})"
@@ -232,6 +307,12 @@ def _records(records: "Optional[Iterable[Record]]") -> "Optional[List[_seismic.R
             raise RecordError(f"records must be seismic.Record objects, not {type(r).__name__}")
         out.append(r._inner)
     return out
+
+
+def _progress(progress: Optional[Progress]) -> Optional[Progress]:
+    if progress is not None and not callable(progress):
+        raise TypeError(f"progress must be a callable (done, total), not {type(progress).__name__}")
+    return progress
 
 
 def _scenario(scenario: Scenario) -> "_seismic.Scenario":
@@ -298,8 +379,13 @@ class RunResult(_Fields):
         raise KeyError(f"no record {name!r} (records: {', '.join(r.summary['name'] for r in self.records)})")
 
     def to_pandas(self) -> pd.DataFrame:
-        """One row per record: its scalar summary fields (J1, peaks, steps, ...)."""
-        rows = [{k: v for k, v in r.summary.items() if not isinstance(v, (list, dict))} for r in self.records]
+        """One row per record: its scalar summary fields (J1, peaks, steps, ...) and its warnings
+        joined by "; "."""
+        rows = []
+        for r in self.records:
+            row = {k: v for k, v in r.summary.items() if not isinstance(v, (list, dict))}
+            row["warnings"] = "; ".join(r.summary.get("warnings", []))
+            rows.append(row)
         return pd.DataFrame(rows)
 
     def __repr__(self) -> str:
@@ -316,7 +402,7 @@ def run(scenario: Scenario, records: "Optional[Iterable[Record]]" = None, progre
     """``seismic run``: designs the absorbers, runs every record with and without them, and
     measures J1. ``records`` replaces the scenario's records; ``progress(done, total)`` is
     called as records finish. Warnings come as :class:`SeismicWarning`."""
-    summary, histories = _seismic.run(_scenario(scenario), _records(records), progress)
+    summary, histories = _seismic.run(_scenario(scenario), _records(records), _progress(progress))
     result = RunResult(json.loads(summary), histories)
     for r in result.records:
         _warn(r.summary.get("warnings", []), r.summary["name"])
@@ -392,8 +478,11 @@ def sweep(scenario: Scenario, records: "Optional[Iterable[Record]]" = None, prog
     scales, in parallel; the J1 table (the CLI's ``j1_table.csv``) as a DataFrame.
     ``progress(done, total)`` is called as point-designs finish. When rows fail, raises
     :class:`AnalysisError` whose ``table`` holds every row (see its ``status`` column)."""
-    text, failed, rows = _seismic.sweep(_scenario(scenario), _records(records), progress)
-    table = _frame(text)
+    text, failed, rows = _seismic.sweep(_scenario(scenario), _records(records), _progress(progress))
+    table = _frame(text, SWEEP_TEXT_COLUMNS)
+    warned = int((table["warnings"] != "").sum())
+    if warned:
+        _warn([f"{warned} of {rows} rows carry warnings (see the table's warnings column)"], "sweep")
     if failed:
         error = AnalysisError(f"{failed} of {rows} sweep rows failed; the others are in the error's table (status column)")
         error.table = table

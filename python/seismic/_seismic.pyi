@@ -3,9 +3,11 @@
 Use the ``seismic`` package: it wraps these in numpy arrays, DataFrames and result objects.
 """
 
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Tuple
 
 __version__: str
+MAX_SAMPLES: int
+MAX_SCENARIO_BYTES: int
 
 class SeismicError(Exception):
     """Any error of seismic."""
@@ -46,6 +48,8 @@ class Record:
     def format(self) -> str: ...
     @property
     def pga_m_s2(self) -> float: ...
+    @property
+    def samples(self) -> int: ...
     def samples_bytes(self) -> bytes:
         """The samples, m/s², as little-endian float64 bytes."""
 
@@ -55,7 +59,7 @@ History = Tuple[str, List[str], List[List[float]]]
 def load_scenario(path: str) -> Scenario: ...
 def scenario_from_toml(text: str, path: str) -> Scenario: ...
 def scenario_from_json(json: str, path: str) -> Scenario: ...
-def record_from_samples(name: str, dt_s: float, units: str, samples: Sequence[float]) -> Record: ...
+def record_from_samples(name: str, dt_s: float, units: str, samples: bytes) -> Record: ...
 def read_record(entry: Dict[str, Any]) -> Record: ...
 def run(scenario: Scenario, records: Optional[List[Record]] = None, progress: Progress = None) -> Tuple[str, List[History]]:
     """(summary.json text, [(record, history column names, columns)])."""

@@ -4,7 +4,7 @@
 //! (python/seismic/__init__.py) turns these into numpy arrays and pandas DataFrames.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{mpsc, Arc};
 use std::time::Duration;
 
@@ -13,8 +13,9 @@ use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
-use seismic::record::{AccelerationUnits, GroundMotion};
-use seismic::solver::interrupt;
+use seismic::interrupt;
+use seismic::record::{AccelerationUnits, GroundMotion, RecordMeta};
+use seismic::scenario::RecordSource;
 use seismic::Error;
 
 create_exception!(_seismic, SeismicError, PyException, "Any error of seismic.");
@@ -120,6 +121,12 @@ impl Record {
         self.motion.pga_m_s2()
     }
 
+    /// Number of samples.
+    #[getter]
+    fn samples(&self) -> usize {
+        self.motion.samples_m_s2().len()
+    }
+
     /// The samples, m/s², as little-endian f64 bytes (numpy.frombuffer reads them).
     fn samples_bytes<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
         let bytes: Vec<u8> = self.motion.samples_m_s2().iter().flat_map(|v| v.to_le_bytes()).collect();
@@ -127,16 +134,44 @@ impl Record {
     }
 }
 
+/// The scenario with its record files anchored to the current folder, as it is now: a later
+/// change of folder (`os.chdir` in a notebook) must not change what the scenario reads.
+fn anchored(mut inner: seismic::scenario::Scenario) -> PyResult<Scenario> {
+    let here =
+        std::env::current_dir().map_err(|e| SeismicError::new_err(format!("cannot read the current folder: {e}")))?;
+    for r in &mut inner.records {
+        if let RecordSource::File(p) = &mut r.source {
+            if p.is_relative() {
+                *p = here.join(&*p);
+            }
+        }
+    }
+    for f in &mut inner.record_folders {
+        if f.is_relative() {
+            *f = here.join(&*f);
+        }
+    }
+    Ok(Scenario { inner })
+}
+
 /// The scenario file at `path`, read and validated.
 #[pyfunction]
 fn load_scenario(path: PathBuf) -> PyResult<Scenario> {
-    seismic::scenario::Scenario::load(&path).map(|inner| Scenario { inner }).map_err(to_py)
+    anchored(seismic::scenario::Scenario::load(&path).map_err(to_py)?)
 }
 
 /// A scenario from TOML `text`; `path` names it in errors and anchors its relative files.
 #[pyfunction]
 fn scenario_from_toml(text: &str, path: PathBuf) -> PyResult<Scenario> {
-    seismic::scenario::Scenario::parse(text, &path).map(|inner| Scenario { inner }).map_err(to_py)
+    if text.len() as u64 > seismic::scenario::MAX_SCENARIO_BYTES {
+        return Err(ScenarioError::new_err(format!(
+            "{}: {} bytes, above the limit of {} for a scenario",
+            path.display(),
+            text.len(),
+            seismic::scenario::MAX_SCENARIO_BYTES
+        )));
+    }
+    anchored(seismic::scenario::Scenario::parse(text, &path).map_err(to_py)?)
 }
 
 /// A scenario from the JSON text of a dict of the TOML schema (converted to TOML, then read as
@@ -150,18 +185,49 @@ fn scenario_from_json(json: &str, path: PathBuf) -> PyResult<Scenario> {
     }
     let table = toml::Value::try_from(&value).map_err(|e| fail(format!("not expressible in TOML: {e}")))?;
     let text = toml::to_string(&table).map_err(|e| fail(format!("not expressible in TOML: {e}")))?;
-    scenario_from_toml(&text, path)
+    scenario_from_toml(&text, path).map_err(|e| Python::attach(|py| with_toml_line(py, e, &text)))
 }
 
-/// A record from samples in `units` ("g", "m/s2" or "cm/s2") at step `dt_s`.
+/// `e` with the line of `text` that its "line N, column C" points at: the dict's TOML form is
+/// text the user never saw.
+fn with_toml_line(py: Python<'_>, e: PyErr, text: &str) -> PyErr {
+    let message = e.value(py).to_string();
+    let line = message
+        .split("line ")
+        .nth(1)
+        .and_then(|rest| rest.split(',').next())
+        .and_then(|n| n.trim().parse::<usize>().ok())
+        .and_then(|n| text.lines().nth(n.saturating_sub(1)));
+    match line {
+        Some(l) if e.is_instance_of::<ScenarioError>(py) => {
+            ScenarioError::new_err(format!("{message} (in the dict as TOML: `{}`)", l.trim()))
+        }
+        _ => e,
+    }
+}
+
+/// A record from samples (little-endian f64 bytes) in `units` ("g", "m/s2" or "cm/s2") at
+/// step `dt_s`.
 #[pyfunction]
-fn record_from_samples(name: String, dt_s: f64, units: &str, samples: Vec<f64>) -> PyResult<Record> {
+fn record_from_samples(name: String, dt_s: f64, units: &str, samples: &[u8]) -> PyResult<Record> {
     let u = AccelerationUnits::parse(units).ok_or_else(|| {
         RecordError::new_err(format!("{name}: units = {units:?}: expected \"g\", \"m/s2\" or \"cm/s2\""))
     })?;
     let factor = u.to_m_s2();
-    let acc: Vec<f64> = samples.into_iter().map(|a| a * factor).collect();
-    let motion = GroundMotion::new(name.clone(), dt_s, acc).map_err(to_py)?;
+    let mut acc = Vec::with_capacity(samples.len() / 8);
+    for (i, chunk) in samples.chunks_exact(8).enumerate() {
+        let given = f64::from_le_bytes(chunk.try_into().unwrap_or([0; 8]));
+        let a = given * factor;
+        if given.is_finite() && !a.is_finite() {
+            return Err(RecordError::new_err(format!(
+                "{name}: sample {} = {given:e} {units} is beyond the floating-point range in m/s2",
+                i + 1
+            )));
+        }
+        acc.push(a);
+    }
+    let meta = RecordMeta { format: "samples".into(), units: u.name().to_string(), ..RecordMeta::default() };
+    let motion = GroundMotion::new(name.clone(), dt_s, acc).map_err(to_py)?.with_meta(meta);
     Ok(Record { motion, source: format!("numpy array {name:?} ({units}, dt = {dt_s} s)") })
 }
 
@@ -181,21 +247,32 @@ fn read_record(py: Python<'_>, entry: &Bound<'_, PyDict>) -> PyResult<Record> {
     Ok(Record { motion, source })
 }
 
-/// The scenario with `records` in place of its own (None: its own), and its records read.
-fn prepare(
-    scenario: &Scenario,
-    records: Option<Vec<PyRef<'_, Record>>>,
-) -> seismic::Result<(seismic::scenario::Scenario, Vec<GroundMotion>)> {
+/// What a job starts from: the scenario and the records given in place of its own.
+type Inputs = (seismic::scenario::Scenario, Option<Vec<(GroundMotion, String)>>);
+
+/// The job's inputs, copied out of Python's objects (with the GIL).
+fn inputs(scenario: &Scenario, records: Option<Vec<PyRef<'_, Record>>>) -> Inputs {
+    (scenario.inner.clone(), records.map(|r| r.iter().map(|r| (r.motion.clone(), r.source.clone())).collect()))
+}
+
+/// The scenario with the given records in place of its own (None: its own), and its records
+/// read (on the job's thread: reading and generating records can take long).
+fn prepare((scenario, records): Inputs) -> seismic::Result<(seismic::scenario::Scenario, Vec<GroundMotion>)> {
     let s = match records {
-        Some(r) => scenario
-            .inner
-            .clone()
-            .with_given_records(r.iter().map(|r| (r.motion.clone(), r.source.clone())).collect())?,
-        None => scenario.inner.clone(),
+        Some(r) => scenario.with_given_records(r)?,
+        None => scenario,
     };
     seismic::app::check_generated(&s)?;
     let loaded = seismic::app::load_records(&s)?;
     Ok((s, loaded))
+}
+
+/// The work's result if it comes within `wait`.
+fn receive<T>(rx: &std::sync::Mutex<mpsc::Receiver<T>>, wait: Duration) -> Result<T, mpsc::RecvTimeoutError> {
+    match rx.lock() {
+        Ok(r) => r.recv_timeout(wait),
+        Err(_) => Err(mpsc::RecvTimeoutError::Disconnected),
+    }
 }
 
 /// Progress of the work: (done, total), written by the work's threads, read by Python's.
@@ -212,15 +289,23 @@ impl Progress {
     }
 }
 
-/// Runs `work` on its own thread without the GIL, so that other Python threads run; every
-/// 100 ms it checks for Ctrl-C (raised as KeyboardInterrupt after the library's analyses are
-/// asked to stop) and reports progress to `progress(done, total)` when given.
+/// Runs `work` as one job: on its own thread and its own thread pool (the library's
+/// parallelism, `RAYON_NUM_THREADS` threads), without the GIL, so that other Python threads
+/// run. Every 100 ms it checks for Ctrl-C and reports progress to `progress(done, total)`. On
+/// Ctrl-C (or an exception from `progress`) it asks this job's analyses, and only this job's,
+/// to stop, waits for them (a second Ctrl-C stops waiting) and raises.
 fn interruptible<T: Send + 'static>(
     py: Python<'_>,
     progress: Option<Bound<'_, PyAny>>,
     work: impl FnOnce(&Progress) -> T + Send + 'static,
 ) -> PyResult<T> {
-    interrupt::clear();
+    let flag = Arc::new(AtomicBool::new(false));
+    let installed = Arc::clone(&flag);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .thread_name(|i| format!("seismic-{i}"))
+        .start_handler(move |_| interrupt::install(Arc::clone(&installed)))
+        .build()
+        .map_err(|e| SeismicError::new_err(format!("cannot start the analysis threads: {e}")))?;
     let state = Arc::new(Progress::default());
     let shared = Arc::clone(&state);
     let (tx, rx) = mpsc::channel();
@@ -229,11 +314,11 @@ fn interruptible<T: Send + 'static>(
     std::thread::Builder::new()
         .name("seismic".into())
         .spawn(move || {
-            let _ = tx.send(work(&shared));
+            let _ = tx.send(pool.install(|| work(&shared)));
         })
         .map_err(|e| SeismicError::new_err(format!("cannot start the analysis thread: {e}")))?;
     let mut shown = (usize::MAX, usize::MAX);
-    let mut report = |shown: &mut (usize, usize)| -> PyResult<()> {
+    let report = |shown: &mut (usize, usize)| -> PyResult<()> {
         let now = (state.done.load(Ordering::Relaxed), state.total.load(Ordering::Relaxed));
         if let Some(callback) = &progress {
             if now != *shown && now.1 > 0 {
@@ -256,19 +341,15 @@ fn interruptible<T: Send + 'static>(
         }
         let stop = py.check_signals().and_then(|()| report(&mut shown));
         if let Err(e) = stop {
-            interrupt::request();
-            // The analyses stop within a step; wait for them so that no work outlives the call.
-            let _ = py.detach(|| receive(&rx, Duration::from_secs(10)));
+            flag.store(true, Ordering::Relaxed);
+            // The analyses stop within a few steps; wait so that no work outlives the call.
+            for _ in 0..100 {
+                if py.detach(|| receive(&rx, Duration::from_millis(100))).is_ok() || py.check_signals().is_err() {
+                    break;
+                }
+            }
             return Err(e);
         }
-    }
-}
-
-/// The work's result if it comes within `wait`.
-fn receive<T>(rx: &std::sync::Mutex<mpsc::Receiver<T>>, wait: Duration) -> Result<T, mpsc::RecvTimeoutError> {
-    match rx.lock() {
-        Ok(r) => r.recv_timeout(wait),
-        Err(_) => Err(mpsc::RecvTimeoutError::Disconnected),
     }
 }
 
@@ -281,8 +362,9 @@ fn run(
     records: Option<Vec<PyRef<'_, Record>>>,
     progress: Option<Bound<'_, PyAny>>,
 ) -> PyResult<(String, Vec<(String, Vec<String>, Vec<Vec<f64>>)>)> {
-    let (s, loaded) = prepare(scenario, records).map_err(to_py)?;
+    let given = inputs(scenario, records);
     let result = interruptible(py, progress, move |p| {
+        let (s, loaded) = prepare(given)?;
         let report = seismic::app::run_with_progress(&s, &loaded, &|d, t| p.set(d, t))?;
         let summary = seismic::output::summary_json(&report)?;
         let columns = seismic::output::history_columns(&report);
@@ -303,8 +385,9 @@ fn design(
     scenario: &Scenario,
     records: Option<Vec<PyRef<'_, Record>>>,
 ) -> PyResult<(String, String, Option<String>)> {
-    let (s, loaded) = prepare(scenario, records).map_err(to_py)?;
+    let given = inputs(scenario, records);
     let result = interruptible(py, None, move |_| {
+        let (s, loaded) = prepare(given)?;
         let c = seismic::app::design_records(&s, &loaded)?;
         let history = c.designs.iter().find(|(_, d)| !d.ga_history.is_empty());
         let ga = history.map(|(_, d)| seismic::output::ga_history_csv(&d.ga_history)).transpose()?;
@@ -322,8 +405,11 @@ fn frf(
     scenario: &Scenario,
     records: Option<Vec<PyRef<'_, Record>>>,
 ) -> PyResult<Vec<(String, String)>> {
-    let (s, loaded) = prepare(scenario, records).map_err(to_py)?;
-    let files = interruptible(py, None, move |_| seismic::output::frf_files(&seismic::app::frf_records(&s, &loaded)?))?;
+    let given = inputs(scenario, records);
+    let files = interruptible(py, None, move |_| {
+        let (s, loaded) = prepare(given)?;
+        seismic::output::frf_files(&seismic::app::frf_records(&s, &loaded)?)
+    })?;
     csv_files(files.map_err(to_py)?)
 }
 
@@ -335,9 +421,11 @@ fn spectrum(
     scenario: &Scenario,
     records: Option<Vec<PyRef<'_, Record>>>,
 ) -> PyResult<Vec<(String, String)>> {
-    let (s, loaded) = prepare(scenario, records).map_err(to_py)?;
-    let files =
-        interruptible(py, None, move |_| seismic::output::spectrum_files(&seismic::app::spectra(&s, &loaded)?))?;
+    let given = inputs(scenario, records);
+    let files = interruptible(py, None, move |_| {
+        let (s, loaded) = prepare(given)?;
+        seismic::output::spectrum_files(&seismic::app::spectra(&s, &loaded)?)
+    })?;
     csv_files(files.map_err(to_py)?)
 }
 
@@ -345,8 +433,8 @@ fn spectrum(
 #[pyfunction]
 fn identify(py: Python<'_>, scenario: &Scenario, measured: PathBuf) -> PyResult<(String, String, Vec<String>)> {
     let s = scenario.inner.clone();
-    let m = seismic::identify::read_measurement(&measured, &s.identify).map_err(to_py)?;
     let result = interruptible(py, None, move |_| {
+        let m = seismic::identify::read_measurement(&measured, &s.identify)?;
         let id = seismic::identify::identify(&s, &s.identify, &m)?;
         Ok::<_, Error>((
             seismic::output::identify_json(&id)?,
@@ -367,9 +455,9 @@ fn sweep(
     records: Option<Vec<PyRef<'_, Record>>>,
     progress: Option<Bound<'_, PyAny>>,
 ) -> PyResult<(String, usize, usize)> {
-    let (s, loaded) = prepare(scenario, records).map_err(to_py)?;
-    seismic::sweep::check_sweep(&s, &loaded).map_err(to_py)?;
+    let given = inputs(scenario, records);
     let result = interruptible(py, progress, move |p| {
+        let (s, loaded) = prepare(given)?;
         let hooks = seismic::sweep::SweepHooks { done: Vec::new(), finished: &|_| {}, progress: &|d, t| p.set(d, t) };
         let rows = seismic::sweep::sweep_with(&s, &loaded, None, hooks)?;
         let table = seismic::output::sweep_table_csv(&rows, &seismic::output::SweepColumns::of(&s))?;
@@ -393,6 +481,8 @@ fn utf8(bytes: Vec<u8>) -> PyResult<String> {
 fn _seismic(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("MAX_SAMPLES", seismic::record::MAX_SAMPLES)?;
+    m.add("MAX_SCENARIO_BYTES", seismic::scenario::MAX_SCENARIO_BYTES)?;
     for (name, class) in [
         ("SeismicError", py.get_type::<SeismicError>()),
         ("ScenarioError", py.get_type::<ScenarioError>()),

@@ -1,5 +1,6 @@
 """The Python module computes what the command line computes: the same J1, to the last digit."""
 
+import csv
 import json
 import sys
 
@@ -74,12 +75,24 @@ def test_sweep_dataframe_equals_the_cli_table(cli, tmp_path):
     path = tmp_path / "small_sweep.toml"
     path.write_text(SWEEP)
     cli("sweep", path, "--out", tmp_path / "out")
-    expected = read_csv(tmp_path / "out" / "j1_table.csv")
-    table = seismic.sweep(seismic.Scenario.load(path))
+    with pytest.warns(seismic.SeismicWarning, match="rows carry warnings"):
+        table = seismic.sweep(seismic.Scenario.load(path))
     assert len(table) == 2 * (5 + 5)  # two records, two lines of 5 points
-    assert list(table.columns) == list(expected.columns)
-    pd.testing.assert_frame_equal(table, expected, check_exact=True)
     assert (table["status"] == "ok").all()
+    # Cell for cell against the CLI's file as Python's csv module reads it: text as written,
+    # numbers equal to every digit (empty cells NaN).
+    with open(tmp_path / "out" / "j1_table.csv", newline="") as f:
+        header, *rows = list(csv.reader(f))
+    assert list(table.columns) == header and len(rows) == len(table)
+    for i, row in enumerate(rows):
+        for column, cell in zip(header, row):
+            value = table[column].iloc[i]
+            if column in seismic.SWEEP_TEXT_COLUMNS:
+                assert value == cell, (i, column)
+            elif cell == "":
+                assert np.isnan(value), (i, column)
+            else:
+                assert float(value) == float(cell), (i, column)
 
 
 def test_from_dict_and_from_toml_equal_load(repo):

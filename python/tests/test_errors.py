@@ -25,7 +25,7 @@ def test_scenario_errors_name_the_file_and_key(tmp_path):
         seismic.Scenario.load(tmp_path / "missing.toml")
     with pytest.raises(seismic.ScenarioError, match="unknown field `colour`"):
         seismic.Scenario.from_dict({"name": "x", "colour": "red", "records": [{"file": "kobe"}]})
-    with pytest.raises(seismic.ScenarioError, match="not expressible in TOML"):
+    with pytest.raises(seismic.ScenarioError, match=r"records\[0\]\.file = nan is not a finite number"):
         seismic.Scenario.from_dict({"name": "x", "records": [{"file": float("nan")}]})
     # Every error is a SeismicError, the message one line.
     with pytest.raises(seismic.SeismicError) as e:
@@ -42,7 +42,7 @@ def test_record_errors(tmp_path):
         seismic.Record([0.0, 0.1], dt_s=0.01, units="furlongs")
     with pytest.raises(seismic.RecordError, match="must be positive"):
         seismic.Record([0.0, 0.1], dt_s=0.0)
-    with pytest.raises(seismic.RecordError, match="not numbers"):
+    with pytest.raises(seismic.RecordError, match="not real numbers"):
         seismic.Record(["a", "b"], dt_s=0.01)
     with pytest.raises(seismic.RecordError, match="nothing.txt"):
         seismic.Record.read(tmp_path / "nothing.txt")
@@ -76,3 +76,24 @@ def test_failed_sweep_rows_raise_with_the_table():
     failed, rows = map(int, str(e.value).split(" sweep")[0].split(" of "))
     assert rows == len(table) and failed == rows // 2
     assert list(table["status"] == "ok") == [s == 1.0 for s in table["scale"]]
+
+
+def test_from_dict_names_the_key_and_takes_numpy_numbers():
+    import numpy as np
+
+    d = {"name": "x", "absorbers": [{"kind": "pendulum", "floor": 2, "mode": 1, "mass_ratio": None}], "records": [{"file": "kobe"}]}
+    with pytest.raises(seismic.ScenarioError, match=r"absorbers\[0\]\.mass_ratio is None"):
+        seismic.Scenario.from_dict(d)
+    d["absorbers"][0]["mass_ratio"] = float("inf")
+    with pytest.raises(seismic.ScenarioError, match=r"absorbers\[0\]\.mass_ratio = inf"):
+        seismic.Scenario.from_dict(d)
+    d["absorbers"][0].update(mass_ratio=np.float32(0.125), floor=np.int64(2))
+    assert seismic.Scenario.from_dict(d).name == "x"
+    d["building"] = {"floor_masses_kg": [[3.0], [3.0]]}
+    with pytest.raises(seismic.ScenarioError, match="in the dict as TOML: `floor_masses_kg"):
+        seismic.Scenario.from_dict(d)
+    nested = {}
+    for _ in range(5000):
+        nested = {"a": nested}
+    with pytest.raises(seismic.ScenarioError, match="nested too deeply"):
+        seismic.Scenario.from_dict(nested)

@@ -78,3 +78,53 @@ def test_ctrl_c_interrupts_a_sweep(tmp_path):
     stopped_s = time.monotonic() - sent
     assert child.returncode == 3 and out.strip() == "interrupted", (out, err)
     assert stopped_s < 5.0, stopped_s
+
+
+def test_one_jobs_interrupt_leaves_another_jobs_alone():
+    # B's progress callback raises, which stops B; A's sweep, running meanwhile, must not fail.
+    long = seismic.Scenario.from_toml(LONG.format(n=30))
+    results = {}
+
+    def a():
+        results["a"] = seismic.sweep(long)
+
+    def b():
+        try:
+            seismic.sweep(long, progress=lambda done, total: 1 / 0)
+        except ZeroDivisionError:
+            results["b"] = "stopped"
+
+    ta, tb = threading.Thread(target=a), threading.Thread(target=b)
+    ta.start()
+    time.sleep(0.3)
+    tb.start()
+    ta.join()
+    tb.join()
+    assert results["b"] == "stopped"
+    assert (results["a"]["status"] == "ok").all() and len(results["a"]) == 2 * 2 * 30
+
+
+def test_ctrl_c_interrupts_a_genetic_algorithm(tmp_path):
+    script = tmp_path / "ga.py"
+    ga = LONG.format(n=3).replace('designs = ["fixed-points"]', 'designs = ["ga"]') + (
+        "[design]\npopulation = 400\nmax_generations = 20000\nstall_generations = 20000\n"
+    )
+    script.write_text(
+        "import seismic, sys\n"
+        f"s = seismic.Scenario.from_toml({ga!r})\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        "    seismic.design(s)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+        "    sys.exit(3)\n"
+        "print('finished', flush=True)\n"
+    )
+    child = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert child.stdout.readline().strip() == "started"
+    time.sleep(1.5)
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, err = child.communicate(timeout=60)
+    assert child.returncode == 3 and out.strip() == "interrupted", (out, err)
+    assert time.monotonic() - sent < 5.0

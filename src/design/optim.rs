@@ -120,6 +120,9 @@ pub fn genetic_algorithm(cost: &impl Cost, s: &GaSettings, rng: &mut impl Rng) -
         .collect();
     let pick = |r: f64| cumulative.iter().position(|&c| r <= c).unwrap_or(keep - 1);
     for g in 1..=s.max_generations {
+        if crate::interrupt::requested() {
+            break;
+        }
         let mut children = Vec::with_capacity(s.population - keep);
         while children.len() < s.population - keep {
             let (ma, pa) = (&pop[pick(rng.random())].x, &pop[pick(rng.random())].x);
@@ -200,6 +203,9 @@ pub fn global_minimum(cost: &impl Cost, s: &DeSettings, rng: &mut impl Rng) -> O
     let mut evaluations = np;
     let mut history = Vec::new();
     for g in 0..s.max_generations {
+        if crate::interrupt::requested() {
+            break;
+        }
         let trials: Vec<Vec<f64>> = (0..np)
             .map(|i| {
                 let mut pick = || loop {

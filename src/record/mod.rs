@@ -169,6 +169,9 @@ impl GroundMotion {
         if acc_m_s2.len() < 2 {
             return fail(format!("{} samples: a record needs at least 2", acc_m_s2.len()));
         }
+        if acc_m_s2.len() > MAX_SAMPLES {
+            return fail(format!("{} samples, above the limit of {MAX_SAMPLES}", acc_m_s2.len()));
+        }
         if let Some(i) = acc_m_s2.iter().position(|a| !a.is_finite()) {
             return fail(format!("sample {} is not finite", i + 1));
         }

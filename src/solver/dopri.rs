@@ -110,6 +110,7 @@ pub fn integrate<M: Model>(
             .last()
             .cloned()
             .ok_or(IntegrationError::Reference { time_s: t0, message: "no output".into() })?;
+        super::check_interrupt(k, k as f64 * h)?;
         commit(k as f64 * h, a1, &y)?;
         stats.steps += 1;
     }

@@ -51,9 +51,7 @@ pub fn integrate(
         state[2 * n] = a0;
         state[2 * n + 1] = (a1 - a0) / h;
         state = &phi * &state;
-        if super::interrupt::requested() {
-            return Err(IntegrationError::Interrupted { time_s: k as f64 * h });
-        }
+        super::check_interrupt(k, k as f64 * h)?;
         commit(k as f64 * h, a1, &state, &mut a);
         stats.steps += 1;
     }

@@ -9,7 +9,6 @@ pub mod exact;
 pub mod excitation;
 pub mod generalized_alpha;
 pub mod hht;
-pub mod interrupt;
 pub mod newmark;
 pub mod newton;
 pub mod rule;
@@ -72,7 +71,7 @@ pub enum IntegrationError {
     /// The reference integrator stopped.
     #[error("the reference integrator stopped at t = {time_s:.6} s: {message}")]
     Reference { time_s: f64, message: String },
-    /// The caller asked every analysis to stop ([`interrupt::request`]).
+    /// The job was asked to stop ([`crate::interrupt`]).
     #[error("interrupted at t = {time_s:.6} s")]
     Interrupted { time_s: f64 },
 }
@@ -96,17 +95,22 @@ impl std::fmt::Display for NewtonFailure {
 /// Largest |q| (m or rad) accepted before a response counts as diverged.
 pub const DIVERGENCE_LIMIT: f64 = 1e6;
 
-/// Fails when the state is non-finite or past [`DIVERGENCE_LIMIT`], or when an interrupt was
-/// requested (every integrator calls this once per committed step).
+/// Fails when the state is non-finite or past [`DIVERGENCE_LIMIT`].
 pub(crate) fn check_state(time_s: f64, q: &[f64], v: &[f64]) -> Result<(), IntegrationError> {
-    if interrupt::requested() {
-        return Err(IntegrationError::Interrupted { time_s });
-    }
     for (dof, (&x, &xd)) in q.iter().zip(v).enumerate() {
         let bad = !x.is_finite() || !xd.is_finite() || x.abs() > DIVERGENCE_LIMIT;
         if bad {
             return Err(IntegrationError::Diverged { time_s, dof, value: if x.is_finite() { x } else { f64::NAN } });
         }
+    }
+    Ok(())
+}
+
+/// Fails when the job was asked to stop ([`crate::interrupt`]), on every
+/// [`CHECK_EVERY`](crate::interrupt::CHECK_EVERY)-th step `k`.
+pub(crate) fn check_interrupt(k: usize, time_s: f64) -> Result<(), IntegrationError> {
+    if k % crate::interrupt::CHECK_EVERY == 0 && crate::interrupt::requested() {
+        return Err(IntegrationError::Interrupted { time_s });
     }
     Ok(())
 }

@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 use super::excitation::Excitation;
 use super::newton::{self, NewtonSettings, NewtonWork, NonlinearSystem};
 use super::rule::{IntegrationRule, StepState};
-use super::{accelerations, check_state, IntegrationError, IntegrationStats, Recorder};
+use super::{accelerations, check_interrupt, check_state, IntegrationError, IntegrationStats, Recorder};
 use crate::model::{Model, StateRef};
 
 /// Driver settings: the Newton settings of each step and how often a failed step may be halved.
@@ -50,6 +50,7 @@ pub fn integrate<M: Model, R: IntegrationRule + ?Sized, E: Excitation + ?Sized>(
         driver.advance(&mut step, &mut work, &mut q1, t0, h, (previous, a_g1), 0, &mut stats)?;
         let t1 = k as f64 * h;
         check_state(t1, &step.st.q0, &step.st.v0)?;
+        check_interrupt(k, t1)?;
         recorder.commit(t1, a_g1, StateRef { q: &step.st.q0, v: &step.st.v0, a: &step.st.a0 });
         stats.steps += 1;
         previous = a_g1;
