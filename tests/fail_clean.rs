@@ -209,7 +209,12 @@ fn a_rerun_with_fewer_records_removes_the_old_files() {
     std::fs::write(&path, format!("{PAPER}{QUAKE}")).unwrap();
     let (code, _, err) = seismic(&["run", s(&path), "--out", s(&out)]);
     assert_eq!(code, 0, "{err}");
-    assert_eq!(files_in(&out), vec![".seismic-run.manifest.json", "quake.csv", "summary.json"]);
+    // Only quake's files remain (its history, its figures, the summary and the report page).
+    let quake = ["quake_absorbers", "quake_floor_accelerations", "quake_x2_normalised"];
+    let mut expected = vec![".seismic-run.manifest.json".to_string(), "quake.csv".to_string()];
+    expected.extend(quake.iter().flat_map(|f| [format!("{f}.png"), format!("{f}.svg")]));
+    expected.extend(["report_run.html".to_string(), "summary.json".to_string()]);
+    assert_eq!(files_in(&out), expected);
 }
 
 // 5. Outputs never follow a planted link.

@@ -97,7 +97,13 @@ pub fn write_sweep(
     out.commit("sweep", with_report("sweep", &scenario.name, &sweep_table(scenario, rows), files))
 }
 
-/// `files` and their `report.html`.
+/// The report page's name for `command`: one per command, since the commands share an output
+/// folder by default and no command's file may replace another's.
+pub fn report_name(command: &str) -> String {
+    format!("report_{command}.html")
+}
+
+/// `files` and their report page ([`report_name`]).
 fn with_report(
     command: &str,
     scenario: &str,
@@ -105,7 +111,7 @@ fn with_report(
     mut files: Vec<(String, Vec<u8>)>,
 ) -> Vec<(String, Vec<u8>)> {
     let page = report_html(command, scenario, summary, &files);
-    files.push(("report.html".to_string(), page));
+    files.push((report_name(command), page));
     files
 }
 
@@ -117,7 +123,9 @@ pub fn may_be_written(name: &str, scenario: &crate::scenario::Scenario) -> bool 
     let ext = path.extension().map(|s| s.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
     let output_kind = ["csv", "json", "svg", "md", "html", "png"].contains(&ext.as_str());
     let bookkeeping = name == folder::LOCK_FILE || name == journal::JOURNAL_FILE || name.starts_with(".seismic-");
+    let report = stem.starts_with("report_") && ext == "html";
     bookkeeping
+        || report
         || (output_kind && crate::scenario::is_reserved_record_name(&stem))
         || scenario.records.iter().any(|r| {
             name == format!("{}.csv", r.name)

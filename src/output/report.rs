@@ -1,4 +1,4 @@
-//! `report.html`: one self-contained page per output folder, readable offline. It holds the
+//! `report_<command>.html`: one self-contained page per command's output, readable offline. It holds the
 //! printed summary, every figure of the folder (its SVG embedded as a data URI, so the page
 //! travels alone) and the list of files; no scripts, no styles or fonts from the network.
 
