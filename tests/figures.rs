@@ -84,9 +84,8 @@ fn run_draws_the_normalised_displacement_strokes_and_accelerations() {
     assert_texts(
         &svg,
         &[
-            &format!(
-                "Floor 2 displacement, normalised: Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe, N-S, scale 1 (J1 = {j1:.4})"
-            ),
+            &format!("Floor 2 displacement normalised by its peak without absorbers (J1 = {j1:.4})"),
+            "Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe, N-S, scale 1",
             "time t (s)",
             "x₂ / max|x₂| without absorbers (-)",
             "without absorbers",
@@ -103,6 +102,9 @@ fn run_draws_the_normalised_displacement_strokes_and_accelerations() {
     assert_texts(&read(&dir, "kobe_floor_accelerations.svg"), &["a₁ absolute (m/s²)", "a₂ absolute (m/s²)"]);
     for name in ["kobe_x2_normalised.svg", "kobe_absorbers.svg", "kobe_floor_accelerations.svg"] {
         assert_png_matches(&dir, name);
+        // Nothing that ImageMagick's SVG renderer drops: no rotated text, no dy offsets.
+        let svg = read(&dir, name);
+        assert!(!svg.contains("rotate(") && !svg.contains(" dy="), "{name}");
     }
 }
 
@@ -117,7 +119,8 @@ fn frf_figures_mark_the_natural_frequencies_and_hold_the_other_ratio() {
     assert_texts(
         &svg,
         &[
-            "Floor 2 amplitude ratio, small-angle model: bare and each design",
+            "Floor 2 amplitude ratio of the small-angle model",
+            "the bare building and each design",
             "frequency f (Hz)",
             "amplitude ratio |X₂| / |X_g| (-)",
             "bare building",
@@ -160,7 +163,8 @@ fn sweep_figures_have_markers_the_no_change_line_and_a_centred_colour_scale() {
     assert_texts(
         &svg,
         &[
-            "J1 against μ₁ (μ₂ = 0.052 held): Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe, N-S, scale 1",
+            "J1 against μ₁ (μ₂ = 0.052 held)",
+            "Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe, N-S, scale 1",
             "mass ratio μ₁ (-)",
             "J1 = max|x₂| / max|x₂| without absorbers (-)",
             "fixed-points design",
@@ -187,10 +191,11 @@ fn sweep_figures_have_markers_the_no_change_line_and_a_centred_colour_scale() {
     assert_texts(
         &heat,
         &[
-            "J1 over μ₁ × μ₂, fixed-points design: Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe, N-S, scale 1",
+            "J1 over μ₁ × μ₂, fixed-points design (white: J1 = 1)",
+            "Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe, N-S, scale 1",
             "mass ratio μ₂ (-)",
             "mass ratio μ₁ (-)",
-            "J1 (-): below 1 the absorbers reduce the peak",
+            "J1 (-)",
         ],
     );
     assert_png_matches(&dir.join("grid"), "j1_heatmap_kobe_fixed-points.svg");

@@ -13,6 +13,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontStyle;
 
 use crate::error::{Error, Result};
@@ -161,7 +162,46 @@ pub fn svg(plot: &Plot, name: &str) -> Result<String> {
         draw(&root, plot).map_err(|e| Error::output_message(format!("{name}.svg"), format!("cannot draw: {e}")))?;
         root.present().map_err(|e| Error::output_message(format!("{name}.svg"), format!("cannot draw: {e}")))?;
     }
-    Ok(text)
+    Ok(without_dy(&text))
+}
+
+/// `svg` with each text's `dy="…em"` folded into its `y`: plotters places top-aligned text by
+/// `dy`, which ImageMagick's SVG renderer ignores (its titles would sit half outside the
+/// image). No crate rewrites SVG attributes this narrowly; the texts are plotters' own.
+fn without_dy(svg: &str) -> String {
+    let mut out = String::with_capacity(svg.len());
+    let mut rest = svg;
+    while let Some(at) = rest.find("<text ") {
+        out.push_str(&rest[..at]);
+        let end = rest[at..].find('>').map_or(rest.len(), |e| at + e + 1);
+        out.push_str(&folded(&rest[at..end]));
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// One `<text …>` tag with its `dy` in em folded into `y`.
+fn folded(tag: &str) -> String {
+    let attribute = |name: &str| {
+        let key = format!(" {name}=\"");
+        let start = tag.find(&key)? + key.len();
+        let len = tag[start..].find('"')?;
+        Some((start - key.len(), start + len + 1, &tag[start..start + len]))
+    };
+    let (Some(dy), Some(y), Some(size)) = (attribute("dy"), attribute("y"), attribute("font-size")) else {
+        return tag.to_string();
+    };
+    let (Some(em), Ok(y0), Ok(px)) =
+        (dy.2.strip_suffix("em").and_then(|v| v.parse::<f64>().ok()), y.2.parse::<f64>(), size.2.parse::<f64>())
+    else {
+        return tag.to_string();
+    };
+    let mut t = tag.to_string();
+    // dy comes after y in plotters' tags: remove it first so y's offsets stay valid.
+    t.replace_range(dy.0..dy.1, "");
+    t.replace_range(y.0..y.1, &format!(" y=\"{:.2}\"", y0 + em * px));
+    t
 }
 
 /// `plot` as a PNG image; `name` names it in errors.
@@ -198,11 +238,35 @@ fn register_fonts() {
 
 type Drawn<DB> = std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
+/// Draws `title` centred at the top of `root` (its first line bold, a second line, after a
+/// line break, plain) and returns the area below it.
+fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> std::result::Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let lines: Vec<&str> = title.lines().collect();
+    let height = 14 + 24 * lines.len() as u32;
+    let (top, body) = root.split_vertically(height);
+    let centre = WIDTH_PX as i32 / 2;
+    for (i, line) in lines.iter().enumerate() {
+        let font = if i == 0 { (FONT, 20).into_font().style(FontStyle::Bold) } else { (FONT, 16).into_font() };
+        let style = font.color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top));
+        top.draw(&Text::new(line.to_string(), (centre, 8 + 24 * i as i32), style))?;
+    }
+    Ok(body)
+}
+
+/// Draws a vertical axis's label horizontally above the axis, left-aligned with it (rotated
+/// text is lost by some SVG renderers, ImageMagick's among them).
+fn y_label<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, label: &str, x: i32) -> Drawn<DB> {
+    area.draw(&Text::new(label.to_string(), (x, 4), (FONT, 15).into_font().color(&BLACK)))
+}
+
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, plot: &Plot) -> Drawn<DB> {
     root.fill(&WHITE)?;
     match plot {
         Plot::Lines(f) => {
-            let body = root.titled(&f.title, (FONT, 22).into_font().style(FontStyle::Bold))?;
+            let body = titled(root, &f.title)?;
             let panels = body.split_evenly((f.panels.len().max(1), 1));
             for (area, panel) in panels.iter().zip(&f.panels) {
                 draw_panel(area, panel)?;
@@ -312,13 +376,17 @@ where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
     Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
-    let mut chart =
-        ChartBuilder::on(area).margin(12).x_label_area_size(48).y_label_area_size(84).build_cartesian_2d(x, y)?;
+    y_label(area, &panel.y_label, 12)?;
+    let mut chart = ChartBuilder::on(area)
+        .margin(12)
+        .margin_top(30)
+        .x_label_area_size(48)
+        .y_label_area_size(72)
+        .build_cartesian_2d(x, y)?;
     chart
         .configure_mesh()
         .x_desc(panel.x_label.as_str())
-        .y_desc(panel.y_label.as_str())
-        .axis_desc_style((FONT, 17))
+        .axis_desc_style((FONT, 16))
         .label_style((FONT, 14))
         .x_labels(8)
         .y_labels(7)
@@ -422,22 +490,23 @@ fn edges(values: &[f64]) -> Vec<f64> {
 }
 
 fn draw_heat_map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, h: &HeatMap) -> Drawn<DB> {
-    let body = root.titled(&h.title, (FONT, 22).into_font().style(FontStyle::Bold))?;
+    let body = titled(root, &h.title)?;
     let (map_area, bar_area) = body.split_horizontally(WIDTH_PX - 170);
+    y_label(&map_area, &h.y_label, 12)?;
     let (xe, ye) = (edges(&h.x), edges(&h.y));
     let values: Vec<f64> = h.cells.iter().flatten().flatten().copied().filter(|v| v.is_finite()).collect();
     let reach = values.iter().map(|v| (v - h.centre).abs()).fold(0.0, f64::max).max(1e-12);
     let mut chart = ChartBuilder::on(&map_area)
         .margin(12)
+        .margin_top(30)
         .x_label_area_size(48)
-        .y_label_area_size(84)
+        .y_label_area_size(72)
         .build_cartesian_2d(xe[0]..xe[xe.len() - 1], ye[0]..ye[ye.len() - 1])?;
     chart
         .configure_mesh()
         .disable_mesh()
         .x_desc(h.x_label.as_str())
-        .y_desc(h.y_label.as_str())
-        .axis_desc_style((FONT, 17))
+        .axis_desc_style((FONT, 16))
         .label_style((FONT, 14))
         .draw()?;
     for (r, row) in h.cells.iter().enumerate() {
@@ -455,20 +524,14 @@ fn draw_heat_map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, h: &HeatMap)
 
 fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &HeatMap, reach: f64) -> Drawn<DB> {
     let (lo, hi) = (h.centre - reach, h.centre + reach);
+    y_label(area, &h.value_label, 10)?;
     let mut bar = ChartBuilder::on(area)
-        .margin_top(20)
+        .margin_top(42)
         .margin_bottom(60)
-        .margin_right(20)
-        .y_label_area_size(70)
+        .margin_right(70)
+        .y_label_area_size(60)
         .build_cartesian_2d(0.0..1.0, lo..hi)?;
-    bar.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc(h.value_label.as_str())
-        .axis_desc_style((FONT, 17))
-        .label_style((FONT, 14))
-        .y_labels(7)
-        .draw()?;
+    bar.configure_mesh().disable_mesh().disable_x_axis().label_style((FONT, 14)).y_labels(7).draw()?;
     let steps = 100;
     let band = (hi - lo) / steps as f64;
     bar.draw_series((0..steps).map(|k| {

@@ -73,7 +73,10 @@ pub fn frf_files(r: &FrfReport) -> Result<Vec<(String, Vec<u8>)>> {
     files.push(("frf.csv".to_string(), columns_csv("frf.csv", &header, &cols)?));
     let mut curves = vec![("bare building".to_string(), r.bare.as_slice())];
     curves.extend(r.designs.iter().map(|(l, c)| (l.clone(), c.as_slice())));
-    let title = format!("Floor {} amplitude ratio, small-angle model: bare and each design", r.response_floor);
+    let title = format!(
+        "Floor {} amplitude ratio of the small-angle model\nthe bare building and each design",
+        r.response_floor
+    );
     files.extend(figure::files("frf", &Plot::Lines(Figure { title, panels: vec![frf_panel(r, curves)] }))?);
     for fam in &r.families {
         let stem = format!("frf_mu{}_{}", fam.absorber, fam.method.label());

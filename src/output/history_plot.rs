@@ -33,7 +33,10 @@ pub fn history_figures(report: &RunReport, index: usize) -> Result<Vec<(String, 
         ],
         ..Panel::default()
     };
-    let title = format!("Floor {r} displacement, normalised: {under} (J1 = {:.4})", rec.performance.j1);
+    let title = format!(
+        "Floor {r} displacement normalised by its peak without absorbers (J1 = {:.4})\n{under}",
+        rec.performance.j1
+    );
     let mut files = figure::files(
         &format!("{}_x{r}_normalised", rec.name),
         &Plot::Lines(Figure { title, panels: vec![normalised] }),
@@ -60,7 +63,7 @@ pub fn history_figures(report: &RunReport, index: usize) -> Result<Vec<(String, 
         })
         .collect();
     if !absorber_panels.is_empty() {
-        let title = format!("Absorber strokes (relative to the floor they stand on): {under}");
+        let title = format!("Absorber strokes (relative to the floor they stand on)\n{under}");
         files.extend(figure::files(
             &format!("{}_absorbers", rec.name),
             &Plot::Lines(Figure { title, panels: absorber_panels }),
@@ -76,7 +79,7 @@ pub fn history_figures(report: &RunReport, index: usize) -> Result<Vec<(String, 
             ..Panel::default()
         })
         .collect();
-    let title = format!("Absolute floor accelerations with the absorbers: {under}");
+    let title = format!("Absolute floor accelerations with the absorbers\n{under}");
     files.extend(figure::files(
         &format!("{}_floor_accelerations", rec.name),
         &Plot::Lines(Figure { title, panels: acceleration_panels }),

@@ -175,14 +175,14 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                 files.push((format!("j1_pivot_{record}_{design}{suffix}.csv"), text.into_bytes()));
                 if grid {
                     let heat = HeatMap {
-                        title: format!("J1 over μ₁ × μ₂, {design} design: {}", under(spec, scale)),
+                        title: format!("J1 over μ₁ × μ₂, {design} design (white: J1 = 1)\n{}", under(spec, scale)),
                         x_label: "mass ratio μ₂ (-)".into(),
                         y_label: "mass ratio μ₁ (-)".into(),
                         x: mu2.clone(),
                         y: mu1.clone(),
                         cells: cells.clone(),
                         centre: 1.0,
-                        value_label: "J1 (-): below 1 the absorbers reduce the peak".into(),
+                        value_label: "J1 (-)".into(),
                     };
                     files.extend(figure::files(&format!("j1_heatmap_{record}_{design}{suffix}"), &Plot::Heat(heat))?);
                 }
@@ -227,7 +227,7 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                         marks: vec![no_change()],
                         ..Panel::default()
                     };
-                    let title = format!("J1 against μ{}{held}: {}", subscript(varied), under(spec, scale));
+                    let title = format!("J1 against μ{}{held}\n{}", subscript(varied), under(spec, scale));
                     let figure = Plot::Lines(Figure { title, panels: vec![panel] });
                     files.extend(figure::files(&format!("j1_{line}_{record}{suffix}"), &figure)?);
                 }
@@ -263,7 +263,7 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                 marks: vec![no_change()],
                 ..Panel::default()
             };
-            let title = format!("J1 against the record's scale at {at}: {}", spec.title());
+            let title = format!("J1 against the record's scale at {at}\n{}", spec.title());
             files.extend(figure::files(
                 &format!("j1_scale_{record}"),
                 &Plot::Lines(Figure { title, panels: vec![panel] }),
