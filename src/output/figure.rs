@@ -181,7 +181,7 @@ fn without_dy(svg: &str) -> String {
     out
 }
 
-/// One `<text …>` tag with its `dy` in em folded into `y`.
+/// One `<text …>` tag with its `dy` (em or ex) folded into `y`.
 fn folded(tag: &str) -> String {
     let attribute = |name: &str| {
         let key = format!(" {name}=\"");
@@ -192,9 +192,13 @@ fn folded(tag: &str) -> String {
     let (Some(dy), Some(y), Some(size)) = (attribute("dy"), attribute("y"), attribute("font-size")) else {
         return tag.to_string();
     };
-    let (Some(em), Ok(y0), Ok(px)) =
-        (dy.2.strip_suffix("em").and_then(|v| v.parse::<f64>().ok()), y.2.parse::<f64>(), size.2.parse::<f64>())
-    else {
+    // em is the font size; ex is taken as half of it (as browsers do without the font's x-height).
+    let em = match (dy.2.strip_suffix("em"), dy.2.strip_suffix("ex")) {
+        (Some(v), _) => v.parse::<f64>().ok(),
+        (_, Some(v)) => v.parse::<f64>().ok().map(|v| 0.5 * v),
+        _ => None,
+    };
+    let (Some(em), Ok(y0), Ok(px)) = (em, y.2.parse::<f64>(), size.2.parse::<f64>()) else {
         return tag.to_string();
     };
     let mut t = tag.to_string();
