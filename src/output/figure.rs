@@ -165,7 +165,7 @@ pub fn svg(plot: &Plot, name: &str) -> Result<String> {
     Ok(without_dy(&text))
 }
 
-/// `svg` with each text's `dy="…em"` folded into its `y`: plotters places top-aligned text by
+/// `svg` with each text's `dy` (`…em`, `…ex`) folded into its `y`: plotters places aligned text by
 /// `dy`, which ImageMagick's SVG renderer ignores (its titles would sit half outside the
 /// image). No crate rewrites SVG attributes this narrowly; the texts are plotters' own.
 fn without_dy(svg: &str) -> String {
