@@ -528,12 +528,13 @@ fn draw_heat_map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, h: &HeatMap)
 
 fn colour_bar<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &HeatMap, reach: f64) -> Drawn<DB> {
     let (lo, hi) = (h.centre - reach, h.centre + reach);
-    y_label(area, &h.value_label, 10)?;
+    y_label(area, &h.value_label, 20)?;
     let mut bar = ChartBuilder::on(area)
         .margin_top(42)
         .margin_bottom(60)
-        .margin_right(70)
-        .y_label_area_size(60)
+        .margin_left(20)
+        .margin_right(10)
+        .right_y_label_area_size(60)
         .build_cartesian_2d(0.0..1.0, lo..hi)?;
     bar.configure_mesh().disable_mesh().disable_x_axis().label_style((FONT, 14)).y_labels(7).draw()?;
     let steps = 100;
