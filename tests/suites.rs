@@ -294,7 +294,7 @@ fn seismic_spectrum_writes_the_spectra_and_marks_the_periods() {
     let (psa_t1, psa_t2, peak) = (row[2], row[3], row[4]);
     assert!(peak >= psa_t1 && peak >= psa_t2, "{stdout}");
     let svg = std::fs::read_to_string(out.join("spectrum_psa.svg")).unwrap();
-    assert!(svg.contains("T1 = 0.436 s") && svg.contains("T2 = 0.167 s"), "the natural periods are marked");
+    assert!(svg.contains("T₁ = 0.436 s") && svg.contains("T₂ = 0.167 s"), "the natural periods are marked");
 }
 
 // Found by an independent red-team pass.
