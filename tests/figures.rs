@@ -106,6 +106,14 @@ fn run_draws_the_normalised_displacement_strokes_and_accelerations() {
         let svg = read(&dir, name);
         assert!(!svg.contains("rotate(") && !svg.contains(" dy="), "{name}");
     }
+    // The page shows the run's warnings, which the CLI prints on stderr.
+    let page = read(&dir, "report_run.html");
+    let warnings = summary["records"][0]["warnings"].as_array().unwrap();
+    assert!(!warnings.is_empty() && page.contains("<h2>Warnings</h2>"));
+    for w in warnings {
+        let w = w.as_str().unwrap().replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        assert!(page.contains(&format!("kobe: {w}")), "{w}");
+    }
 }
 
 #[test]
@@ -122,7 +130,7 @@ fn frf_figures_mark_the_natural_frequencies_and_hold_the_other_ratio() {
             "Floor 2 amplitude ratio of the small-angle model",
             "the bare building and each design",
             "frequency f (Hz)",
-            "amplitude ratio |X₂| / |X_g| (-)",
+            "amplitude ratio: absolute floor 2 / ground displacement (-)",
             "bare building",
             "fixed-points",
             "nishihara-asami",
@@ -138,7 +146,17 @@ fn frf_figures_mark_the_natural_frequencies_and_hold_the_other_ratio() {
         &["Floor 2 amplitude ratio as μ₁ varies, fixed-points design, μ₂ = 0.052 held", "μ₁ = 0.1200"],
     );
     let ga = read(&dir, "ga_history_mu1.svg");
-    assert_texts(&ga, &["μ₁ = 0.1200, best", "μ₁ = 0.1200, mean", "generation (-)"]);
+    assert_texts(
+        &ga,
+        &[
+            "μ₁ = 0.1200",
+            "best cost: weighted peak amplitude ratio (-)",
+            "population mean cost: weighted peak amplitude ratio (-)",
+            "generation (-)",
+        ],
+    );
+    // Integer generations are labelled as integers.
+    assert!(texts(&ga).iter().any(|t| t == "50") && !texts(&ga).iter().any(|t| t == "50.0"));
     assert_png_matches(&dir, "frf.svg");
 
     // frf_amplitude = "linear": no decade ticks, the axis starts near zero.
@@ -156,7 +174,7 @@ fn sweep_figures_have_markers_the_no_change_line_and_a_centred_colour_scale() {
     let base = std::fs::read_to_string("scenarios/kobe.toml").unwrap();
     let lines = dir.join("lines.toml");
     std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(&lines, format!("{base}\n[sweep]\nmu1 = [0.12, 0.24, 0.36, 0.48]\ndesigns = [\"fixed-points\"]\n"))
+    std::fs::write(&lines, format!("{base}\n[sweep]\nmu1 = [0.36, 0.12, 0.48, 0.24]\ndesigns = [\"fixed-points\"]\n"))
         .unwrap();
     seismic(&["sweep", lines.to_str().unwrap(), "--out", dir.join("lines").to_str().unwrap()]);
     let svg = read(&dir.join("lines"), "j1_mu1_kobe.svg");
@@ -171,8 +189,16 @@ fn sweep_figures_have_markers_the_no_change_line_and_a_centred_colour_scale() {
             "J1 = 1: no reduction",
         ],
     );
-    // One marker per point (and one in the legend).
+    // One marker per point (and one in the legend), joined in order of μ₁ whatever the order
+    // the scenario lists them in.
     assert_eq!(svg.matches("<circle").count(), 4 + 1);
+    let cx: Vec<f64> = svg
+        .split("<circle")
+        .skip(1)
+        .take(4)
+        .map(|c| c.split("cx=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(cx.windows(2).all(|w| w[0] < w[1]), "{cx:?}");
     // The J1 axis is fitted to the data and J1 = 1, not forced from 0.
     let table = read(&dir.join("lines"), "j1_table.csv");
     let j1: Vec<f64> = table.lines().skip(1).map(|l| l.split(',').nth(7).unwrap().parse().unwrap()).collect();

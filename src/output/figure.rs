@@ -133,7 +133,9 @@ const GREY: RGBColor = RGBColor(110, 110, 110);
 const WIDTH_PX: u32 = 960;
 const PANEL_PX: u32 = 420;
 const LEGEND_PX: u32 = 230;
-const FONT: &str = "sans-serif";
+/// The font: DejaVu Sans, embedded for PNGs, named first in SVGs (where a renderer's default
+/// sans-serif may lack the subscript digits).
+const FONT: &str = "DejaVu Sans, sans-serif";
 
 /// `n` in Unicode subscript digits (μ₁, x₂).
 pub fn subscript(n: usize) -> String {
@@ -159,7 +161,7 @@ pub fn svg(plot: &Plot, name: &str) -> Result<String> {
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, size(plot)).into_drawing_area();
-        draw(&root, plot).map_err(|e| Error::output_message(format!("{name}.svg"), format!("cannot draw: {e}")))?;
+        draw(&root, plot, 2).map_err(|e| Error::output_message(format!("{name}.svg"), format!("cannot draw: {e}")))?;
         root.present().map_err(|e| Error::output_message(format!("{name}.svg"), format!("cannot draw: {e}")))?;
     }
     Ok(without_dy(&text))
@@ -215,7 +217,7 @@ pub fn png(plot: &Plot, name: &str) -> Result<Vec<u8>> {
     let mut pixels = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
-        draw(&root, plot).map_err(|e| Error::output_message(format!("{name}.png"), format!("cannot draw: {e}")))?;
+        draw(&root, plot, 1).map_err(|e| Error::output_message(format!("{name}.png"), format!("cannot draw: {e}")))?;
         root.present().map_err(|e| Error::output_message(format!("{name}.png"), format!("cannot draw: {e}")))?;
     }
     let fail = |e: png::EncodingError| Error::output_message(format!("{name}.png"), e.to_string());
@@ -253,7 +255,7 @@ fn titled<DB: DrawingBackend>(
     let (top, body) = root.split_vertically(height);
     let centre = WIDTH_PX as i32 / 2;
     for (i, line) in lines.iter().enumerate() {
-        let font = if i == 0 { (FONT, 20).into_font().style(FontStyle::Bold) } else { (FONT, 16).into_font() };
+        let font = if i == 0 { (FONT, 20).into_font() } else { (FONT, 16).into_font() };
         let style = font.color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top));
         top.draw(&Text::new(line.to_string(), (centre, 8 + 24 * i as i32), style))?;
     }
@@ -266,14 +268,16 @@ fn y_label<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, label: &str, x: i3
     area.draw(&Text::new(label.to_string(), (x, 4), (FONT, 15).into_font().color(&BLACK)))
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, plot: &Plot) -> Drawn<DB> {
+/// Draws `plot` with curves `line_px` wide (the bitmap backend draws wider lines as outlines
+/// with gaps at sharp peaks, so PNGs use 1 px; SVGs 2).
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, plot: &Plot, line_px: u32) -> Drawn<DB> {
     root.fill(&WHITE)?;
     match plot {
         Plot::Lines(f) => {
             let body = titled(root, &f.title)?;
             let panels = body.split_evenly((f.panels.len().max(1), 1));
             for (area, panel) in panels.iter().zip(&f.panels) {
-                draw_panel(area, panel)?;
+                draw_panel(area, panel, line_px)?;
             }
             Ok(())
         }
@@ -302,29 +306,24 @@ fn fitted(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Drawn<DB> {
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, line_px: u32) -> Drawn<DB> {
     let (plot_area, legend_area) = area.split_horizontally(WIDTH_PX - LEGEND_PX);
-    let marks = |axis: Axis| panel.marks.iter().filter(move |m| m.axis == axis).map(|m| m.at);
-    let xs = fitted(panel.lines.iter().flat_map(|l| l.x.iter().copied()).chain(marks(Axis::X)), panel.x_log);
-    let ys = fitted(panel.lines.iter().flat_map(|l| l.y.iter().copied()).chain(marks(Axis::Y)), panel.y_log);
+    let xs = fitted(panel.lines.iter().flat_map(|l| l.x.iter().copied()), panel.x_log);
+    // A vertical mark is drawn only inside the data's span (a natural frequency past the
+    // curves' end would stretch the axis over nothing); J1 = 1 and the like stay in range.
+    let marks: Vec<&Mark> = panel.marks.iter().filter(|m| m.axis == Axis::Y || (xs.0..=xs.1).contains(&m.at)).collect();
+    let y_marks = marks.iter().filter(|m| m.axis == Axis::Y).map(|m| m.at);
+    let ys = fitted(panel.lines.iter().flat_map(|l| l.y.iter().copied()).chain(y_marks), panel.y_log);
+    let linear = |r: (f64, f64)| RangedCoordf64::from(r.0..r.1);
+    let log = |r: (f64, f64)| LogCoord::from((r.0..r.1).log_scale());
+    let spans = (xs.1 - xs.0, ys.1 - ys.0);
     match (panel.x_log, panel.y_log) {
-        (false, false) => {
-            curves(&plot_area, panel, RangedCoordf64::from(xs.0..xs.1), RangedCoordf64::from(ys.0..ys.1))?
-        }
-        (true, false) => {
-            curves(&plot_area, panel, LogCoord::from((xs.0..xs.1).log_scale()), RangedCoordf64::from(ys.0..ys.1))?
-        }
-        (false, true) => {
-            curves(&plot_area, panel, RangedCoordf64::from(xs.0..xs.1), LogCoord::from((ys.0..ys.1).log_scale()))?
-        }
-        (true, true) => curves(
-            &plot_area,
-            panel,
-            LogCoord::from((xs.0..xs.1).log_scale()),
-            LogCoord::from((ys.0..ys.1).log_scale()),
-        )?,
+        (false, false) => curves(&plot_area, panel, &marks, linear(xs), linear(ys), spans, line_px)?,
+        (true, false) => curves(&plot_area, panel, &marks, log(xs), linear(ys), spans, line_px)?,
+        (false, true) => curves(&plot_area, panel, &marks, linear(xs), log(ys), spans, line_px)?,
+        (true, true) => curves(&plot_area, panel, &marks, log(xs), log(ys), spans, line_px)?,
     }
-    legend(&legend_area, panel)
+    legend(&legend_area, panel, &marks)
 }
 
 /// The finite runs of a curve's points.
@@ -343,10 +342,10 @@ fn segments(line: &Line) -> Vec<Vec<(f64, f64)>> {
     out
 }
 
-/// Curve `i`'s colour and dash (dash length, gap; px; None for solid): the dashes cycle by
-/// threes and the colours by sevens, so that 21 curves differ and overlapping ones stay visible.
+/// Curve `i`'s colour and dash (dash length, gap; px; None for solid): the first seven curves
+/// are solid in seven colours, the next seven dashed, the next dotted, so 21 curves differ.
 fn style_of(i: usize) -> (RGBColor, Option<(u32, u32)>) {
-    let dash = match i % 3 {
+    let dash = match (i / PALETTE.len()) % 3 {
         0 => None,
         1 => Some((10, 5)),
         _ => Some((3, 4)),
@@ -359,22 +358,49 @@ fn draw_marker<DB: DrawingBackend, CT: CoordTranslate<From = (f64, f64)>>(
     i: usize,
     points: &[(f64, f64)],
 ) -> Drawn<DB> {
-    let (colour, _) = style_of(i);
-    let filled = colour.filled();
-    let stroke = colour.stroke_width(2);
     let area = chart.plotting_area();
     for &p in points {
-        match i % 4 {
-            0 => area.draw(&Circle::new(p, 4, filled))?,
-            1 => area.draw(&TriangleMarker::new(p, 6, filled))?,
-            2 => area.draw(&Cross::new(p, 5, stroke))?,
-            _ => area.draw(&(EmptyElement::at(p) + Rectangle::new([(-4, -4), (4, 4)], filled)))?,
-        }
+        marker(area, i, p)?;
     }
     Ok(())
 }
 
-fn curves<DB, X, Y>(area: &DrawingArea<DB, Shift>, panel: &Panel, x: X, y: Y) -> Drawn<DB>
+/// Curve `i`'s marker (circle, triangle, cross or square in its colour) at `p`.
+fn marker<DB: DrawingBackend, CT: CoordTranslate>(area: &DrawingArea<DB, CT>, i: usize, p: CT::From) -> Drawn<DB> {
+    let (colour, _) = style_of(i);
+    let filled = colour.filled();
+    match i % 4 {
+        0 => area.draw(&Circle::new(p, 4, filled)),
+        1 => area.draw(&TriangleMarker::new(p, 6, filled)),
+        2 => area.draw(&Cross::new(p, 5, colour.stroke_width(2))),
+        _ => area.draw(&(EmptyElement::at(p) + Rectangle::new([(-4, -4), (4, 4)], filled))),
+    }
+}
+
+/// A tick label: at most six significant digits, no float noise, no "-0", integers bare.
+fn tick(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() {
+        return "0".into();
+    }
+    let rounded: f64 = format!("{v:.5e}").parse().unwrap_or(v);
+    crate::numbers::show(rounded + 0.0)
+}
+
+/// A reference line's short tag drawn beside it (the label up to " = ": "f₁", "T₂").
+fn tag(label: &str) -> &str {
+    label.split(" = ").next().unwrap_or(label)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn curves<DB, X, Y>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    marks: &[&Mark],
+    x: X,
+    y: Y,
+    (x_span, y_span): (f64, f64),
+    line_px: u32,
+) -> Drawn<DB>
 where
     DB: DrawingBackend,
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
@@ -394,36 +420,40 @@ where
         .label_style((FONT, 14))
         .x_labels(8)
         .y_labels(7)
+        .x_label_formatter(&|v| tick(*v, x_span))
+        .y_label_formatter(&|v| tick(*v, y_span))
         .light_line_style(RGBColor(236, 236, 236))
         .bold_line_style(RGBColor(214, 214, 214))
         .draw()?;
     let (x_range, y_range) = (chart.x_range(), chart.y_range());
-    for m in &panel.marks {
+    let mut vertical = 0;
+    for m in marks {
         let ends = match m.axis {
             Axis::X => [(m.at, y_range.start), (m.at, y_range.end)],
             Axis::Y => [(x_range.start, m.at), (x_range.end, m.at)],
         };
         chart.draw_series(DashedLineSeries::new(ends, 8, 5, GREY.stroke_width(2)))?;
-        let at = match m.axis {
-            Axis::X => (m.at, y_range.end),
-            Axis::Y => (x_range.start, m.at),
-        };
-        let offset = match m.axis {
-            Axis::X => (4, 4),
-            Axis::Y => (6, -18),
-        };
-        let label = EmptyElement::at(at) + Text::new(m.label.clone(), offset, (FONT, 14).into_font().color(&GREY));
-        chart.plotting_area().draw(&label)?;
+        if m.axis == Axis::X && !m.label.is_empty() {
+            // A short tag at the top, staggered over two rows; the full label is in the legend.
+            let row = 4 + 16 * (vertical % 2);
+            vertical += 1;
+            let label = EmptyElement::at((m.at, y_range.end))
+                + Text::new(tag(&m.label).to_string(), (4, row), (FONT, 13).into_font().color(&GREY));
+            chart.plotting_area().draw(&label)?;
+        }
     }
     for (i, line) in panel.lines.iter().enumerate() {
         let (colour, dash) = style_of(i);
         let runs = segments(line);
         for run in &runs {
             match dash {
-                Some((on, off)) => {
-                    chart.draw_series(DashedLineSeries::new(run.iter().copied(), on, off, colour.stroke_width(2)))?
-                }
-                None => chart.draw_series(LineSeries::new(run.iter().copied(), colour.stroke_width(2)))?,
+                Some((on, off)) => chart.draw_series(DashedLineSeries::new(
+                    run.iter().copied(),
+                    on,
+                    off,
+                    colour.stroke_width(line_px),
+                ))?,
+                None => chart.draw_series(LineSeries::new(run.iter().copied(), colour.stroke_width(line_px)))?,
             };
         }
         let all: Vec<(f64, f64)> = runs.concat();
@@ -441,11 +471,29 @@ where
     Ok(())
 }
 
-fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Drawn<DB> {
+/// Legend entries longer than this many characters are cut with an ellipsis.
+const LEGEND_CHARS: usize = 26;
+
+/// `name` cut to [`LEGEND_CHARS`].
+fn shortened(name: &str) -> String {
+    if name.chars().count() <= LEGEND_CHARS {
+        name.to_string()
+    } else {
+        name.chars().take(LEGEND_CHARS - 1).chain(std::iter::once('…')).collect()
+    }
+}
+
+/// The legend beside the plot: every curve (as many as fit, then a count of the rest) and
+/// every reference line with its full label.
+fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, marks: &[&Mark]) -> Drawn<DB> {
     let font = (FONT, 14).into_font();
-    for (i, line) in panel.lines.iter().enumerate() {
+    let labelled: Vec<&&Mark> = marks.iter().filter(|m| !m.label.is_empty()).collect();
+    let rows = ((area.dim_in_pixel().1 as i32 - 40) / 22).max(2) as usize;
+    let room = rows.saturating_sub(labelled.len()).max(1);
+    let shown = if panel.lines.len() > room { room - 1 } else { panel.lines.len() };
+    let mut y = 30;
+    for (i, line) in panel.lines.iter().enumerate().take(shown) {
         let (colour, dash) = style_of(i);
-        let y = 30 + 24 * i as i32;
         match dash {
             Some((on, off)) => {
                 area.draw(&DashedPathElement::new(vec![(6, y), (36, y)], on, off, colour.stroke_width(2)))?
@@ -453,16 +501,20 @@ fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> D
             None => area.draw(&PathElement::new(vec![(6, y), (36, y)], colour.stroke_width(2)))?,
         }
         if line.markers != Markers::None {
-            let p = (21, y);
-            let filled = colour.filled();
-            match i % 4 {
-                0 => area.draw(&Circle::new(p, 4, filled))?,
-                1 => area.draw(&TriangleMarker::new(p, 6, filled))?,
-                2 => area.draw(&Cross::new(p, 5, colour.stroke_width(2)))?,
-                _ => area.draw(&Rectangle::new([(17, y - 4), (25, y + 4)], filled))?,
-            }
+            marker(area, i, (21, y))?;
         }
-        area.draw(&Text::new(line.name.clone(), (42, y - 8), font.clone()))?;
+        area.draw(&Text::new(shortened(&line.name), (42, y - 8), font.clone()))?;
+        y += 22;
+    }
+    if shown < panel.lines.len() {
+        let more = format!("… and {} more (see the CSV)", panel.lines.len() - shown);
+        area.draw(&Text::new(more, (42, y - 8), font.clone()))?;
+        y += 22;
+    }
+    for m in labelled {
+        area.draw(&DashedPathElement::new(vec![(6, y), (36, y)], 8, 5, GREY.stroke_width(2)))?;
+        area.draw(&Text::new(shortened(&m.label), (42, y - 8), font.clone().color(&GREY)))?;
+        y += 22;
     }
     Ok(())
 }

@@ -39,7 +39,7 @@ fn frf_panel(r: &FrfReport, curves: Vec<(String, &[f64])>) -> Panel {
         .collect();
     Panel {
         x_label: "frequency f (Hz)".into(),
-        y_label: format!("amplitude ratio |X{}| / |X_g| (-)", subscript(r.response_floor)),
+        y_label: format!("amplitude ratio: absolute floor {} / ground displacement (-)", r.response_floor),
         y_log: r.log_amplitude,
         lines,
         marks,
@@ -112,23 +112,25 @@ pub fn frf_files(r: &FrfReport) -> Result<Vec<(String, Vec<u8>)>> {
             cols.extend(best.iter().map(|b| b.as_slice()));
             cols.extend(mean.iter().map(|b| b.as_slice()));
             files.push((format!("{stem}.csv"), columns_csv(&stem, &header, &cols)?));
-            let mut lines = Vec::new();
-            for (name, (g, (b, m))) in names.iter().zip(gens.iter().zip(best.iter().zip(&mean))) {
-                lines.push(Line { name: format!("{name}, best"), x: g.clone(), y: b.clone(), markers: Markers::All });
-                lines.push(Line { name: format!("{name}, mean"), x: g.clone(), y: m.clone(), markers: Markers::None });
-            }
-            let panel = Panel {
+            // Best above, mean below, in the same colour per μ.
+            let panel = |what: &str, costs: &[Vec<f64>], markers| Panel {
                 x_label: "generation (-)".into(),
-                y_label: "cost: weighted peak amplitude ratio (-)".into(),
-                lines,
+                y_label: format!("{what} cost: weighted peak amplitude ratio (-)"),
+                lines: names
+                    .iter()
+                    .zip(gens.iter().zip(costs))
+                    .map(|(name, (g, c))| Line { name: name.clone(), x: g.clone(), y: c.clone(), markers })
+                    .collect(),
                 ..Panel::default()
             };
+            let panels =
+                vec![panel("best", &best, Markers::Spread(12)), panel("population mean", &mean, Markers::None)];
             let title = format!(
                 "Genetic-algorithm cost per generation as μ{} varies{}",
                 subscript(fam.absorber),
                 held(r, fam.absorber)
             );
-            files.extend(figure::files(&stem, &Plot::Lines(Figure { title, panels: vec![panel] }))?);
+            files.extend(figure::files(&stem, &Plot::Lines(Figure { title, panels }))?);
         }
     }
     Ok(files)
@@ -161,11 +163,15 @@ pub fn frf_summary(r: &FrfReport) -> String {
         let peaks: Vec<String> = fam.curves.iter().map(|c| format!("{:.3}", peak(c).1)).collect();
         let _ = writeln!(
             s,
-            "  family mu{} by {}: peaks [{}] for mu = {:?}",
+            "  family mu{} by {}: peaks [{}] for mu = [{}]",
             fam.absorber,
             fam.method.label(),
             peaks.join(", "),
             fam.mass_ratios
+                .iter()
+                .map(|m| crate::numbers::show(crate::numbers::tidy(*m)))
+                .collect::<Vec<_>>()
+                .join(", ")
         );
     }
     s

@@ -5,7 +5,7 @@ use std::fmt::Write;
 
 use serde_json::json;
 
-use super::figure::{self, subscript, Axis, Figure, Line, Mark, Markers, Panel, Plot};
+use super::figure::{self, Axis, Figure, Line, Mark, Markers, Panel, Plot};
 use crate::error::{Error, Result};
 use crate::identify::Identification;
 use crate::numbers::sci;
@@ -62,14 +62,10 @@ pub fn identify_files(id: &Identification) -> Result<Vec<(String, Vec<u8>)>> {
     let line = |name: &str, y: Vec<f64>, markers| Line { name: name.into(), x: f.clone(), y, markers };
     let panel = Panel {
         x_label: "frequency f (Hz)".into(),
-        y_label: format!(
-            "floor {} amplitude ratio |A{}| / |A_base| (-)",
-            id.settings.floor,
-            subscript(id.settings.floor)
-        ),
+        y_label: format!("amplitude ratio: floor {} / base acceleration (-)", id.settings.floor),
         y_log: true,
         lines: vec![
-            line("measured (H1 estimate)", meas, Markers::All),
+            line("measured (H1 estimate)", meas, Markers::Spread(30)),
             line("model, initial", init, Markers::None),
             line("model, fitted", fitted, Markers::None),
         ],

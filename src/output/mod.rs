@@ -32,9 +32,10 @@ use std::path::{Path, PathBuf};
 use crate::app::{DesignComparison, FrfReport, RunReport};
 use crate::error::Result;
 
-/// "<record>, scale s" for a title.
+/// "<record>, scale s" for a title: the scale on the file's samples (the record's own `scale`
+/// times a sweep's `scale`).
 pub(crate) fn under(spec: &crate::scenario::RecordSpec, scale: f64) -> String {
-    format!("{}, scale {}", spec.title(), crate::numbers::show(scale))
+    format!("{}, scale {}", spec.title(), crate::numbers::show(crate::numbers::tidy(spec.scale * scale)))
 }
 
 /// The J1 axis label for `scenario`'s response floor.
@@ -55,7 +56,9 @@ pub fn write_run(report: &RunReport, out: &mut OutputDir) -> Result<Vec<PathBuf>
         files.push((format!("{}.csv", r.name), history_csv(report, i)?));
         files.extend(history_plot::history_figures(report, i)?);
     }
-    out.commit("run", with_report("run", &report.scenario, &run_table(report), files))
+    let warnings: Vec<String> =
+        report.records.iter().flat_map(|r| r.warnings.iter().map(move |w| format!("{}: {w}", r.name))).collect();
+    out.commit("run", with_report("run", &report.scenario, &run_table(report), &warnings, files))
 }
 
 /// Writes `design.json`, `design.csv` and, where a GA ran, `ga_history.csv` into `out`.
@@ -65,25 +68,25 @@ pub fn write_design(c: &DesignComparison, out: &mut OutputDir) -> Result<Vec<Pat
         files.push(("ga_history.csv".to_string(), ga_history_csv(&d.ga_history)?));
         files.extend(design_out::ga_history_figure(label, &d.ga_history)?);
     }
-    out.commit("design", with_report("design", &c.scenario, &design_table(c), files))
+    out.commit("design", with_report("design", &c.scenario, &design_table(c), &[], files))
 }
 
 /// Writes the curves, families and GA histories of `seismic frf` into `out`.
 pub fn write_frf(r: &FrfReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let files = frf_files(r)?;
-    out.commit("frf", with_report("frf", &r.scenario, &frf_summary(r), files))
+    out.commit("frf", with_report("frf", &r.scenario, &frf_summary(r), &[], files))
 }
 
 /// Writes the amplitude ratios and fitted values of `seismic identify` into `out`.
 pub fn write_identify(id: &crate::identify::Identification, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let files = identify_files(id)?;
-    out.commit("identify", with_report("identify", &id.scenario, &identify_table(id), files))
+    out.commit("identify", with_report("identify", &id.scenario, &identify_table(id), &id.warnings, files))
 }
 
 /// Writes the spectra of `seismic spectrum` into `out`.
 pub fn write_spectrum(r: &crate::app::SpectrumReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let files = spectrum_files(r)?;
-    out.commit("spectrum", with_report("spectrum", &r.scenario, &spectrum_table(r), files))
+    out.commit("spectrum", with_report("spectrum", &r.scenario, &spectrum_table(r), &[], files))
 }
 
 /// Writes the sweep's table, pivots, plots and summary into `out`.
@@ -94,7 +97,16 @@ pub fn write_sweep(
     out: &mut OutputDir,
 ) -> Result<Vec<PathBuf>> {
     let files = sweep_files(scenario, rows, fingerprint)?;
-    out.commit("sweep", with_report("sweep", &scenario.name, &sweep_table(scenario, rows), files))
+    let warned = rows.iter().filter(|r| !r.warnings.is_empty()).count();
+    let failed = rows.iter().filter(|r| !r.is_ok()).count();
+    let mut notes = Vec::new();
+    if warned > 0 {
+        notes.push(format!("{warned} of {} rows carry warnings (see the warnings column of j1_table.csv)", rows.len()));
+    }
+    if failed > 0 {
+        notes.push(format!("{failed} of {} rows failed (see the status column of j1_table.csv)", rows.len()));
+    }
+    out.commit("sweep", with_report("sweep", &scenario.name, &sweep_table(scenario, rows), &notes, files))
 }
 
 /// The report page's name for `command`: one per command, since the commands share an output
@@ -108,9 +120,10 @@ fn with_report(
     command: &str,
     scenario: &str,
     summary: &str,
+    warnings: &[String],
     mut files: Vec<(String, Vec<u8>)>,
 ) -> Vec<(String, Vec<u8>)> {
-    let page = report_html(command, scenario, summary, &files);
+    let page = report_html(command, scenario, summary, warnings, &files);
     files.push((report_name(command), page));
     files
 }

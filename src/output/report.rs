@@ -4,9 +4,16 @@
 
 use base64::Engine;
 
-/// The report page of a `command` run of `scenario`: the printed `summary` and the figures
-/// among `files` (every .svg, in order).
-pub fn report_html(command: &str, scenario: &str, summary: &str, files: &[(String, Vec<u8>)]) -> Vec<u8> {
+/// The report page of a `command` run of `scenario`: the printed `summary`, its `warnings`
+/// (what makes a result doubtful, which the CLI prints on stderr) and the figures among `files`
+/// (every .svg, in order).
+pub fn report_html(
+    command: &str,
+    scenario: &str,
+    summary: &str,
+    warnings: &[String],
+    files: &[(String, Vec<u8>)],
+) -> Vec<u8> {
     let mut page = String::new();
     let title = format!("seismic {command}: {scenario}");
     page.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
@@ -25,6 +32,13 @@ pub fn report_html(command: &str, scenario: &str, summary: &str, files: &[(Strin
     page.push_str("<h2>Summary</h2>\n<pre>");
     page.push_str(&escape(summary));
     page.push_str("</pre>\n");
+    if !warnings.is_empty() {
+        page.push_str("<h2>Warnings</h2>\n<ul>\n");
+        for w in warnings {
+            page.push_str(&format!("<li>{}</li>\n", escape(w)));
+        }
+        page.push_str("</ul>\n");
+    }
     let figures: Vec<&(String, Vec<u8>)> = files.iter().filter(|(n, _)| n.ends_with(".svg")).collect();
     if !figures.is_empty() {
         page.push_str("<h2>Figures</h2>\n");
@@ -43,10 +57,21 @@ pub fn report_html(command: &str, scenario: &str, summary: &str, files: &[(Strin
     }
     page.push_str("<h2>Files</h2>\n<ul>\n");
     for (name, _) in files {
-        page.push_str(&format!("<li><a href=\"{0}\">{0}</a></li>\n", escape(name)));
+        page.push_str(&format!("<li><a href=\"{}\">{}</a></li>\n", href(name), escape(name)));
     }
     page.push_str("</ul>\n</body>\n</html>\n");
     page.into_bytes()
+}
+
+/// A file name as a relative link: every byte outside the URL's unreserved set percent-encoded
+/// (a record named "quake#1 50%" must not start a fragment).
+fn href(name: &str) -> String {
+    name.bytes()
+        .map(|b| match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'_' | b'.' | b'~' => (b as char).to_string(),
+            _ => format!("%{b:02X}"),
+        })
+        .collect()
 }
 
 fn escape(s: &str) -> String {

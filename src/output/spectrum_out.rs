@@ -56,7 +56,8 @@ pub fn spectrum_files(r: &SpectrumReport) -> Result<Vec<(String, Vec<u8>)>> {
     let damping = r.records.first().map_or(0.05, |rec| rec.spectrum.damping);
     let title = format!("Pseudo-acceleration spectra at ζ = {} %, and the building's natural periods", damping * 100.0);
     let panel = Panel {
-        x_label: "period T (s)".into(),
+        x_label: "period T (s, logarithmic)".into(),
+        x_log: true,
         y_label: "pseudo-spectral acceleration PSA (g)".into(),
         lines,
         marks,

@@ -58,6 +58,29 @@ impl SweepColumns {
     }
 }
 
+/// A J1 curve of (abscissa, J1 or None where the point failed), sorted by abscissa, and how
+/// many points failed (drawn as gaps).
+fn j1_curve(name: String, points: impl Iterator<Item = (f64, Option<f64>)>) -> (Line, usize) {
+    let mut points: Vec<(f64, Option<f64>)> = points.collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let failed = points.iter().filter(|p| p.1.is_none()).count();
+    let line = Line {
+        name,
+        x: points.iter().map(|p| p.0).collect(),
+        y: points.iter().map(|p| p.1.unwrap_or(f64::NAN)).collect(),
+        markers: Markers::All,
+    };
+    (line, failed)
+}
+
+/// A title's note of failed points, or nothing.
+fn failures(failed: usize) -> String {
+    match failed {
+        0 => String::new(),
+        n => format!("; {n} failed point(s) not drawn (status column of j1_table.csv)"),
+    }
+}
+
 /// `j1_table.csv`: one row per point, design, scale and record, with `columns`' names.
 pub fn sweep_table_csv(rows: &[SweepRow], columns: &SweepColumns) -> Result<Vec<u8>> {
     let fail = |e: csv::Error| Error::output("j1_table.csv", e);
@@ -175,7 +198,11 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                 files.push((format!("j1_pivot_{record}_{design}{suffix}.csv"), text.into_bytes()));
                 if grid {
                     let heat = HeatMap {
-                        title: format!("J1 over μ₁ × μ₂, {design} design (white: J1 = 1)\n{}", under(spec, scale)),
+                        title: format!(
+                            "J1 over μ₁ × μ₂, {design} design (white: J1 = 1{})\n{}",
+                            if cells.iter().flatten().any(Option::is_none) { "; grey: failed" } else { "" },
+                            under(spec, scale)
+                        ),
                         x_label: "mass ratio μ₂ (-)".into(),
                         y_label: "mass ratio μ₁ (-)".into(),
                         x: mu2.clone(),
@@ -203,6 +230,7 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                     let line = format!("mu{}", absorber + 1);
                     let varied = absorber + 1;
                     let mut held = String::new();
+                    let mut failed = 0;
                     let lines: Vec<Line> = designs
                         .iter()
                         .map(|d| {
@@ -212,12 +240,10 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                             if let Some(m) = sel.first().and_then(|r| mu(r, 1 - absorber)) {
                                 held = format!(" (μ{} = {m} held)", subscript(2 - absorber));
                             }
-                            Line {
-                                name: format!("{d} design"),
-                                x: sel.iter().map(|r| mu(r, *absorber).unwrap_or(f64::NAN)).collect(),
-                                y: sel.iter().map(|r| r.j1.unwrap_or(f64::NAN)).collect(),
-                                markers: Markers::All,
-                            }
+                            let points = sel.iter().map(|r| (mu(r, *absorber).unwrap_or(f64::NAN), r.j1));
+                            let (l, f) = j1_curve(format!("{d} design"), points);
+                            failed += f;
+                            l
                         })
                         .collect();
                     let panel = Panel {
@@ -227,7 +253,8 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                         marks: vec![no_change()],
                         ..Panel::default()
                     };
-                    let title = format!("J1 against μ{}{held}\n{}", subscript(varied), under(spec, scale));
+                    let title =
+                        format!("J1 against μ{}{held}{}\n{}", subscript(varied), failures(failed), under(spec, scale));
                     let figure = Plot::Lines(Figure { title, panels: vec![panel] });
                     files.extend(figure::files(&format!("j1_{line}_{record}{suffix}"), &figure)?);
                 }
@@ -236,6 +263,7 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
         if scenario.sweep.scales.len() > 1 {
             let first = rows.iter().find(|r| r.record == record).map(|r| r.point).unwrap_or(0);
             let mut at = String::new();
+            let mut failed = 0;
             let lines: Vec<Line> = designs
                 .iter()
                 .map(|d| {
@@ -248,22 +276,22 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                             .collect();
                         at = parts.join(", ");
                     }
-                    Line {
-                        name: format!("{d} design"),
-                        x: sel.iter().map(|r| r.scale).collect(),
-                        y: sel.iter().map(|r| r.j1.unwrap_or(f64::NAN)).collect(),
-                        markers: Markers::All,
-                    }
+                    let (l, f) = j1_curve(format!("{d} design"), sel.iter().map(|r| (r.scale, r.j1)));
+                    failed += f;
+                    l
                 })
                 .collect();
             let panel = Panel {
-                x_label: "record scale factor (-)".into(),
+                x_label: format!(
+                    "sweep scale factor on the record's own scale {} (-)",
+                    crate::numbers::show(spec.scale)
+                ),
                 y_label: j1_label(scenario),
                 lines,
                 marks: vec![no_change()],
                 ..Panel::default()
             };
-            let title = format!("J1 against the record's scale at {at}\n{}", spec.title());
+            let title = format!("J1 against the record's scale at {at}{}\n{}", failures(failed), spec.title());
             files.extend(figure::files(
                 &format!("j1_scale_{record}"),
                 &Plot::Lines(Figure { title, panels: vec![panel] }),
