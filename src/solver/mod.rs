@@ -63,8 +63,15 @@ pub enum IntegrationError {
     #[error("Newton failed at t = {time_s:.6} s: {failure} (after {retries} step halvings)")]
     Newton { time_s: f64, failure: NewtonFailure, retries: u32 },
     /// The state left every physical bound (unstable step or parameters).
-    #[error("the response diverged at t = {time_s:.6} s: |{dof}| = {value:e} (an unstable step size or parameters)")]
-    Diverged { time_s: f64, dof: usize, value: f64 },
+    #[error("the response diverged at t = {time_s:.6} s: DOF {} reached {value:e} (an unstable step size or parameters)", dof + 1)]
+    Diverged {
+        /// When, s.
+        time_s: f64,
+        /// Which DOF (0-based; the message counts from 1).
+        dof: usize,
+        /// Its value (m or rad; NaN when not finite).
+        value: f64,
+    },
     /// The mass matrix was singular (a zero or negative mass).
     #[error("singular mass matrix at t = {time_s:.6} s")]
     SingularMass { time_s: f64 },
