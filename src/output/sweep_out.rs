@@ -187,6 +187,10 @@ pub fn sweep_files(scenario: &Scenario, rows: &[SweepRow], fingerprint: &str) ->
                 for m in &mu2 {
                     let _ = write!(text, ",{m}");
                 }
+                if mu2.is_empty() {
+                    // One absorber varied alone: one J1 column.
+                    text.push_str(",J1");
+                }
                 text.push('\n');
                 for (i, row) in cells.iter().enumerate() {
                     let _ = write!(text, "{}", mu1.get(i).map_or_else(String::new, |m| m.to_string()));
