@@ -353,6 +353,9 @@ fn interruptible<T: Send + 'static>(
     }
 }
 
+/// One record's history: (record, column names with units, columns).
+type History = (String, Vec<String>, Vec<Vec<f64>>);
+
 /// `seismic run`: (summary.json text, [(record, history column names, columns)]).
 #[pyfunction]
 #[pyo3(signature = (scenario, records=None, progress=None))]
@@ -361,7 +364,7 @@ fn run(
     scenario: &Scenario,
     records: Option<Vec<PyRef<'_, Record>>>,
     progress: Option<Bound<'_, PyAny>>,
-) -> PyResult<(String, Vec<(String, Vec<String>, Vec<Vec<f64>>)>)> {
+) -> PyResult<(String, Vec<History>)> {
     let given = inputs(scenario, records);
     let result = interruptible(py, progress, move |p| {
         let (s, loaded) = prepare(given)?;
