@@ -77,8 +77,9 @@ def _frame(text: str, text_columns: Sequence[str] = ()) -> pd.DataFrame:
         return pd.read_csv(io.StringIO(text), **_EXACT)
     frame = pd.read_csv(io.StringIO(text), dtype={c: str for c in text_columns}, keep_default_na=False, **_EXACT)
     for column in frame.columns:
-        if column not in text_columns and frame[column].dtype == object:
-            frame[column] = pd.to_numeric(frame[column].replace("", np.nan))
+        # (pandas 3 reads text as its "str" dtype, earlier versions as object)
+        if column not in text_columns and not pd.api.types.is_numeric_dtype(frame[column]):
+            frame[column] = pd.to_numeric(frame[column].astype(object).replace("", np.nan))
     return frame
 
 
@@ -220,8 +221,12 @@ class Record:
             raise RecordError(f"{name}: the samples must be a 1-D array, not of shape {samples.shape}")
         if samples.size > _seismic.MAX_SAMPLES:
             raise RecordError(f"{name}: {samples.size} samples, above the limit of {_seismic.MAX_SAMPLES}")
+        try:
+            dt = float(dt_s)
+        except OverflowError:
+            raise RecordError(f"{name}: dt_s = {dt_s!r} is beyond the floating-point range") from None
         data = np.ascontiguousarray(samples, dtype="<f8").tobytes()
-        self._inner = _seismic.record_from_samples(name, float(dt_s), units, data)
+        self._inner = _seismic.record_from_samples(name, dt, units, data)
 
     @classmethod
     def read(
@@ -345,7 +350,7 @@ class RecordResult(_Fields):
 
     def __init__(self, summary: Dict[str, Any], columns: List[str], values: List[List[float]]):
         super().__init__(summary)
-        self.history: Dict[str, np.ndarray] = {c: np.asarray(v, dtype=np.float64) for c, v in zip(columns, values)}
+        self.history: Dict[str, np.ndarray] = {c: np.frombuffer(v, dtype="<f8").copy() for c, v in zip(columns, values)}
 
     @property
     def j1(self) -> float:

@@ -54,7 +54,7 @@ class Record:
         """The samples, m/s², as little-endian float64 bytes."""
 
 Progress = Optional[Callable[[int, int], None]]
-History = Tuple[str, List[str], List[List[float]]]
+History = Tuple[str, List[str], List[bytes]]
 
 def load_scenario(path: str) -> Scenario: ...
 def scenario_from_toml(text: str, path: str) -> Scenario: ...

@@ -18,11 +18,11 @@ use seismic::record::{AccelerationUnits, GroundMotion, RecordMeta};
 use seismic::scenario::RecordSource;
 use seismic::Error;
 
-create_exception!(_seismic, SeismicError, PyException, "Any error of seismic.");
-create_exception!(_seismic, ScenarioError, SeismicError, "A scenario that cannot be read or is invalid.");
-create_exception!(_seismic, RecordError, SeismicError, "A ground-motion record that cannot be read or used.");
+create_exception!(seismic, SeismicError, PyException, "Any error of seismic.");
+create_exception!(seismic, ScenarioError, SeismicError, "A scenario that cannot be read or is invalid.");
+create_exception!(seismic, RecordError, SeismicError, "A ground-motion record that cannot be read or used.");
 create_exception!(
-    _seismic,
+    seismic,
     AnalysisError,
     SeismicError,
     "An analysis that failed (Newton, divergence, failed sweep rows)."
@@ -353,30 +353,39 @@ fn interruptible<T: Send + 'static>(
     }
 }
 
-/// One record's history: (record, column names with units, columns).
-type History = (String, Vec<String>, Vec<Vec<f64>>);
+/// One record's history: (record, column names with units, columns as little-endian f64 bytes).
+type History<'py> = (String, Vec<String>, Vec<Bound<'py, PyBytes>>);
 
 /// `seismic run`: (summary.json text, [(record, history column names, columns)]).
 #[pyfunction]
 #[pyo3(signature = (scenario, records=None, progress=None))]
-fn run(
-    py: Python<'_>,
+fn run<'py>(
+    py: Python<'py>,
     scenario: &Scenario,
     records: Option<Vec<PyRef<'_, Record>>>,
     progress: Option<Bound<'_, PyAny>>,
-) -> PyResult<(String, Vec<History>)> {
+) -> PyResult<(String, Vec<History<'py>>)> {
     let given = inputs(scenario, records);
     let result = interruptible(py, progress, move |p| {
         let (s, loaded) = prepare(given)?;
         let report = seismic::app::run_with_progress(&s, &loaded, &|d, t| p.set(d, t))?;
         let summary = seismic::output::summary_json(&report)?;
         let columns = seismic::output::history_columns(&report);
+        // The columns as bytes, made here without the GIL; Python reads them with frombuffer.
+        let bytes = |c: Vec<f64>| c.into_iter().flat_map(f64::to_le_bytes).collect::<Vec<u8>>();
         let histories = (0..report.records.len())
-            .map(|i| (report.records[i].name.clone(), columns.clone(), seismic::output::history_values(&report, i)))
+            .map(|i| {
+                let values = seismic::output::history_values(&report, i).into_iter().map(bytes).collect::<Vec<_>>();
+                (report.records[i].name.clone(), columns.clone(), values)
+            })
             .collect::<Vec<_>>();
         Ok::<_, Error>((summary, histories))
     })?;
     let (summary, histories) = result.map_err(to_py)?;
+    let histories = histories
+        .into_iter()
+        .map(|(name, columns, values)| (name, columns, values.iter().map(|v| PyBytes::new(py, v)).collect()))
+        .collect();
     Ok((utf8(summary)?, histories))
 }
 

@@ -76,6 +76,12 @@ def test_failed_sweep_rows_raise_with_the_table():
     failed, rows = map(int, str(e.value).split(" sweep")[0].split(" of "))
     assert rows == len(table) and failed == rows // 2
     assert list(table["status"] == "ok") == [s == 1.0 for s in table["scale"]]
+    # Numbers stay numbers where failed rows leave cells empty (pandas 3 reads those as str).
+    import pandas as pd
+
+    for column in ("J1", "peak_x2_m", "mu1", "scale"):
+        assert pd.api.types.is_numeric_dtype(table[column]), (column, table[column].dtype)
+    assert table["J1"].isna().sum() == failed
 
 
 def test_from_dict_names_the_key_and_takes_numpy_numbers():
@@ -97,3 +103,21 @@ def test_from_dict_names_the_key_and_takes_numpy_numbers():
         nested = {"a": nested}
     with pytest.raises(seismic.ScenarioError, match="nested too deeply"):
         seismic.Scenario.from_dict(nested)
+
+
+def test_errors_pickle_as_themselves():
+    import pickle
+
+    for kind in (seismic.ScenarioError, seismic.RecordError, seismic.AnalysisError):
+        again = pickle.loads(pickle.dumps(kind("message")))
+        assert type(again) is kind and str(again) == "message"
+
+
+def test_from_dict_keeps_every_digit():
+    import tomllib
+
+    text = BASE.replace("mass_ratio = 0.12", "mass_ratio = 0.18020679607149453")
+    from_text = seismic.run(seismic.Scenario.from_toml(text)).records[0]
+    from_dict = seismic.run(seismic.Scenario.from_dict(tomllib.loads(text))).records[0]
+    assert from_dict.J1 == from_text.J1
+    assert seismic.Scenario.from_dict(tomllib.loads(text)).text.count("0.18020679607149453") == 1
