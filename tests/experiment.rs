@@ -454,3 +454,18 @@ fn red_team_identify_refuses_or_warns_on_garbage() {
     assert_ne!(code, 0);
     assert!(err.contains("line 1: two columns are named \"base_acc_m_s2\""), "{err}");
 }
+
+#[test]
+fn a_generator_at_the_sample_limit_is_refused_before_it_generates() {
+    // duration / dt = 5e7 makes 5e7 + 1 samples (one at t = 0): one above the record limit.
+    let g = |duration: &str| {
+        format!(
+            "name = \"g\"\n[[records]]\nname = \"n\"\ngenerator = {{ kind = \"white-noise\", band_hz = [0.5, 20.0], rms_m_s2 = 0.5, duration_s = {duration}, dt_s = 0.005, seed = 1 }}\n"
+        )
+    };
+    let limit = seismic::record::MAX_SAMPLES;
+    let e = Scenario::parse(&g("250000.0"), Path::new("g.toml")).unwrap_err().to_string();
+    assert!(e.contains(&format!("duration_s / dt_s + 1 = {} samples", limit + 1)), "{e}");
+    // One sample fewer is accepted (and not generated here).
+    assert!(Scenario::parse(&g("249999.995"), Path::new("g.toml")).is_ok());
+}

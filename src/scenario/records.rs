@@ -123,11 +123,12 @@ pub(crate) fn generator(g: &RawGenerator, name: &str) -> std::result::Result<cra
     }
     positive("generator.duration_s", g.duration_s)?;
     positive("generator.dt_s", g.dt_s)?;
-    let samples = g.duration_s / g.dt_s;
+    // The samples the generator makes: one at t = 0 and one every dt_s up to duration_s.
+    let samples = (g.duration_s / g.dt_s).round() + 1.0;
     if !(samples >= 16.0 && samples <= crate::record::MAX_SAMPLES as f64) {
         return Err(format!(
-            "generator: duration_s / dt_s = {} samples: give 16 to {}",
-            crate::numbers::show(samples.round()),
+            "generator: duration_s / dt_s + 1 = {} samples: give 16 to {}",
+            crate::numbers::show(samples),
             crate::record::MAX_SAMPLES
         ));
     }
