@@ -228,6 +228,44 @@ fn sweep_figures_have_markers_the_no_change_line_and_a_centred_colour_scale() {
 }
 
 #[test]
+fn a_one_absorber_sweep_with_failed_points_says_so() {
+    // At 1e8 times El Centro the building passes the divergence limit: those points fail.
+    let dir = out_dir("figures_one_absorber");
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("one.toml");
+    std::fs::write(
+        &scenario,
+        "name = \"one\"\n[[absorbers]]\nkind = \"pendulum\"\nfloor = 2\nmode = 1\nmass_ratio = 0.12\n\
+         [[records]]\nfile = \"elcentro\"\n[sweep]\nmu1 = [0.2, 0.12]\ndesigns = [\"fixed-points\"]\nscales = [1.0, 1e8]\n",
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_seismic"))
+        .args(["sweep", scenario.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!run.status.success(), "failed rows fail the sweep");
+    let failed = read(&out, "j1_mu1_elcentro_scale100000000.svg");
+    assert_texts(&failed, &["J1 against μ₁; 2 failed point(s) not drawn (status column of j1_table.csv)"]);
+    assert_eq!(failed.matches("<circle").count(), 1, "only the legend's marker");
+    let fine = read(&out, "j1_mu1_elcentro_scale1.svg");
+    assert_texts(&fine, &["J1 against μ₁"]);
+    assert_eq!(fine.matches("<circle").count(), 2 + 1);
+    // The pivot's header has as many fields as its rows.
+    let pivot = read(&out, "j1_pivot_elcentro_fixed-points_scale1.csv");
+    let widths: Vec<usize> = pivot.lines().map(|l| l.split(',').count()).collect();
+    assert!(widths.len() == 3 && widths.iter().all(|w| *w == 2), "{pivot}");
+    assert!(pivot.starts_with("mu1\\mu2,J1\n"), "{pivot}");
+}
+
+#[test]
+fn report_links_are_percent_encoded() {
+    let files = vec![("quake#1 50%.csv".to_string(), b"t\n".to_vec())];
+    let page = String::from_utf8(seismic::output::report_html("run", "s", "", &[], &files)).unwrap();
+    assert!(page.contains("<a href=\"quake%231%2050%25.csv\">quake#1 50%.csv</a>"), "{page}");
+}
+
+#[test]
 fn the_colour_scale_is_white_at_its_centre_and_the_cells_follow_it() {
     // White exactly at J1 = 1 whatever the data's midpoint; saturated blue and red at the ends.
     assert_eq!(figure::diverging(1.0, 1.0, 0.4), plotters::style::RGBColor(255, 255, 255));

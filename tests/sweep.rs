@@ -124,6 +124,8 @@ fn a_failing_point_becomes_a_status_row_and_the_rest_completes() {
         "{:?}",
         failed[0]
     );
+    // The status names the DOF from 1 with its signed value, not "|0| = -1.5e6".
+    assert!(failed.iter().all(|r| r.status.contains(": DOF ") && !r.status.contains('|')), "{}", failed[0].status);
 }
 
 #[test]

@@ -457,8 +457,7 @@ def frf(scenario: Scenario, records: "Optional[Iterable[Record]]" = None) -> Frf
 
 def spectrum(scenario: Scenario, records: "Optional[Iterable[Record]]" = None) -> pd.DataFrame:
     """``seismic spectrum``: the records' response spectra (``spectrum.csv``)."""
-    files = dict(_seismic.spectrum(_scenario(scenario), _records(records)))
-    return _frame(files["spectrum.csv"])
+    return _frame(_seismic.spectrum(_scenario(scenario), _records(records)))
 
 
 class IdentifyResult(_Fields):

@@ -70,8 +70,8 @@ def design(scenario: Scenario, records: Optional[List[Record]] = None) -> Tuple[
 def frf(scenario: Scenario, records: Optional[List[Record]] = None) -> List[Tuple[str, str]]:
     """Every CSV of ``seismic frf``: (file name, text)."""
 
-def spectrum(scenario: Scenario, records: Optional[List[Record]] = None) -> List[Tuple[str, str]]:
-    """Every CSV of ``seismic spectrum``: (file name, text)."""
+def spectrum(scenario: Scenario, records: Optional[List[Record]] = None) -> str:
+    """``spectrum.csv``'s text."""
 
 def identify(scenario: Scenario, measured: str) -> Tuple[str, str, List[str]]:
     """(identify.json, amplitude_ratio.csv, warnings)."""

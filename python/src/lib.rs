@@ -420,25 +420,21 @@ fn frf(
     let given = inputs(scenario, records);
     let files = interruptible(py, None, move |_| {
         let (s, loaded) = prepare(given)?;
-        seismic::output::frf_files(&seismic::app::frf_records(&s, &loaded)?)
+        seismic::output::frf_tables(&seismic::app::frf_records(&s, &loaded)?)
     })?;
-    csv_files(files.map_err(to_py)?)
+    files.map_err(to_py)?.into_iter().map(|(n, b)| Ok((n, utf8(b)?))).collect()
 }
 
-/// `seismic spectrum`: every CSV it writes, (file name, text).
+/// `seismic spectrum`: spectrum.csv's text.
 #[pyfunction]
 #[pyo3(signature = (scenario, records=None))]
-fn spectrum(
-    py: Python<'_>,
-    scenario: &Scenario,
-    records: Option<Vec<PyRef<'_, Record>>>,
-) -> PyResult<Vec<(String, String)>> {
+fn spectrum(py: Python<'_>, scenario: &Scenario, records: Option<Vec<PyRef<'_, Record>>>) -> PyResult<String> {
     let given = inputs(scenario, records);
-    let files = interruptible(py, None, move |_| {
+    let csv = interruptible(py, None, move |_| {
         let (s, loaded) = prepare(given)?;
-        seismic::output::spectrum_files(&seismic::app::spectra(&s, &loaded)?)
+        seismic::output::spectrum_csv(&seismic::app::spectra(&s, &loaded)?)
     })?;
-    csv_files(files.map_err(to_py)?)
+    utf8(csv.map_err(to_py)?)
 }
 
 /// `seismic identify` of the measurement file at `measured`: (identify.json, amplitude_ratio.csv).
@@ -477,11 +473,6 @@ fn sweep(
     })?;
     let (table, failed, rows) = result.map_err(to_py)?;
     Ok((utf8(table)?, failed, rows))
-}
-
-/// The CSV files among `files`, as text.
-fn csv_files(files: Vec<(String, Vec<u8>)>) -> PyResult<Vec<(String, String)>> {
-    files.into_iter().filter(|(n, _)| n.ends_with(".csv")).map(|(n, b)| Ok((n, utf8(b)?))).collect()
 }
 
 fn utf8(bytes: Vec<u8>) -> PyResult<String> {

@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 
 import seismic
+from texts import lines_sweep
 
 
 def read_csv(path):
@@ -17,32 +18,7 @@ def read_csv(path):
     return pd.read_csv(path, **exact)
 
 # A small sweep of the paper's case: 5 points of each mass ratio, fixed points, both records.
-SWEEP = """
-name = "small_sweep"
-[[absorbers]]
-kind = "pendulum"
-floor = 2
-mode = 1
-mass_ratio = 0.12
-tuning = "fixed-points"
-[[absorbers]]
-kind = "spring-mass"
-floor = 2
-mode = 2
-mass_ratio = 0.052
-tuning = "fixed-points"
-[[records]]
-file = "elcentro"
-[[records]]
-file = "kobe"
-[analysis]
-equations = "nonlinear"
-[sweep]
-mu1 = { start = 0.12, stop = 0.48, count = 5 }
-mu2 = { start = 0.052, stop = 0.208, count = 5 }
-mode = "lines"
-designs = ["fixed-points"]
-"""
+SWEEP = lines_sweep("small_sweep", 5)
 
 
 def test_kobe_j1_equals_the_cli_summary(cli, repo, tmp_path):

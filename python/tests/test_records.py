@@ -4,27 +4,13 @@ import numpy as np
 import pytest
 
 import seismic
+from texts import PAPER_ABSORBERS
 
-MANUAL = """
-name = "elcentro_file"
-[[absorbers]]
-kind = "pendulum"
-floor = 2
-mode = 1
-mass_ratio = 0.12
-tuning = "fixed-points"
-[[absorbers]]
-kind = "spring-mass"
-floor = 2
-mode = 2
-mass_ratio = 0.052
-tuning = "fixed-points"
-[[records]]
-name = "elcentro"
-file = "{file}"
-[analysis]
-equations = "nonlinear"
-"""
+MANUAL = (
+    'name = "elcentro_file"\n'
+    + PAPER_ABSORBERS
+    + '[[records]]\nname = "elcentro"\nfile = "{file}"\n[analysis]\nequations = "nonlinear"\n'
+)
 
 
 def chopra_file(repo):

@@ -7,44 +7,25 @@ import threading
 import time
 
 import seismic
+from texts import lines_sweep
 
-# 2 records x 2 lines x N points of the paper's case, fixed points, nonlinear.
-LONG = """
-name = "long"
-[[absorbers]]
-kind = "pendulum"
-floor = 2
-mode = 1
-mass_ratio = 0.12
-[[absorbers]]
-kind = "spring-mass"
-floor = 2
-mode = 2
-mass_ratio = 0.052
-[[records]]
-file = "elcentro"
-[[records]]
-file = "kobe"
-[analysis]
-equations = "nonlinear"
-[sweep]
-mu1 = {{ start = 0.12, stop = 0.48, count = {n} }}
-mu2 = {{ start = 0.052, stop = 0.208, count = {n} }}
-mode = "lines"
-designs = ["fixed-points"]
-"""
+
+
+def long(n, design="fixed-points"):
+    """2 records x 2 lines x n points of the paper's case, nonlinear."""
+    return lines_sweep("long", n, design)
 
 
 def test_progress_reaches_every_point_design():
     calls = []
-    table = seismic.sweep(seismic.Scenario.from_toml(LONG.format(n=20)), progress=lambda d, n: calls.append((d, n)))
+    table = seismic.sweep(seismic.Scenario.from_toml(long(20)), progress=lambda d, n: calls.append((d, n)))
     assert len(table) == 2 * 2 * 20
     assert calls[-1] == (40, 40)  # 40 point-designs, each run under both records
     assert all(a[0] <= b[0] for a, b in zip(calls, calls[1:]))
 
 
 def test_other_threads_run_during_a_sweep():
-    scenario = seismic.Scenario.from_toml(LONG.format(n=30))
+    scenario = seismic.Scenario.from_toml(long(30))
     worker = threading.Thread(target=seismic.sweep, args=(scenario,))
     worker.start()
     time.sleep(0.05)
@@ -56,14 +37,16 @@ def test_other_threads_run_during_a_sweep():
     assert spins > 100_000, spins
 
 
-def test_ctrl_c_interrupts_a_sweep(tmp_path):
-    script = tmp_path / "long.py"
+def assert_ctrl_c_stops(tmp_path, text, call):
+    """Runs `seismic.<call>(scenario)` on `text` in a child Python, sends it SIGINT 1.5 s in,
+    and asserts that it ends with KeyboardInterrupt within 5 s."""
+    script = tmp_path / "job.py"
     script.write_text(
         "import seismic, sys\n"
-        f"s = seismic.Scenario.from_toml({LONG.format(n=300)!r})\n"
+        f"s = seismic.Scenario.from_toml({text!r})\n"
         "print('started', flush=True)\n"
         "try:\n"
-        "    seismic.sweep(s)\n"
+        f"    seismic.{call}(s)\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted', flush=True)\n"
         "    sys.exit(3)\n"
@@ -71,7 +54,7 @@ def test_ctrl_c_interrupts_a_sweep(tmp_path):
     )
     child = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert child.stdout.readline().strip() == "started"
-    time.sleep(1.5)  # well into a sweep of ~20 s
+    time.sleep(1.5)  # well into a job of ~20 s or more
     sent = time.monotonic()
     child.send_signal(signal.SIGINT)
     out, err = child.communicate(timeout=60)
@@ -80,17 +63,21 @@ def test_ctrl_c_interrupts_a_sweep(tmp_path):
     assert stopped_s < 5.0, stopped_s
 
 
+def test_ctrl_c_interrupts_a_sweep(tmp_path):
+    assert_ctrl_c_stops(tmp_path, long(300), "sweep")
+
+
 def test_one_jobs_interrupt_leaves_another_jobs_alone():
     # B's progress callback raises, which stops B; A's sweep, running meanwhile, must not fail.
-    long = seismic.Scenario.from_toml(LONG.format(n=30))
+    scenario = seismic.Scenario.from_toml(long(30))
     results = {}
 
     def a():
-        results["a"] = seismic.sweep(long)
+        results["a"] = seismic.sweep(scenario)
 
     def b():
         try:
-            seismic.sweep(long, progress=lambda done, total: 1 / 0)
+            seismic.sweep(scenario, progress=lambda done, total: 1 / 0)
         except ZeroDivisionError:
             results["b"] = "stopped"
 
@@ -105,26 +92,5 @@ def test_one_jobs_interrupt_leaves_another_jobs_alone():
 
 
 def test_ctrl_c_interrupts_a_genetic_algorithm(tmp_path):
-    script = tmp_path / "ga.py"
-    ga = LONG.format(n=3).replace('designs = ["fixed-points"]', 'designs = ["ga"]') + (
-        "[design]\npopulation = 400\nmax_generations = 20000\nstall_generations = 20000\n"
-    )
-    script.write_text(
-        "import seismic, sys\n"
-        f"s = seismic.Scenario.from_toml({ga!r})\n"
-        "print('started', flush=True)\n"
-        "try:\n"
-        "    seismic.design(s)\n"
-        "except KeyboardInterrupt:\n"
-        "    print('interrupted', flush=True)\n"
-        "    sys.exit(3)\n"
-        "print('finished', flush=True)\n"
-    )
-    child = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    assert child.stdout.readline().strip() == "started"
-    time.sleep(1.5)
-    sent = time.monotonic()
-    child.send_signal(signal.SIGINT)
-    out, err = child.communicate(timeout=60)
-    assert child.returncode == 3 and out.strip() == "interrupted", (out, err)
-    assert time.monotonic() - sent < 5.0
+    ga = long(3, "ga") + "[design]\npopulation = 400\nmax_generations = 20000\nstall_generations = 20000\n"
+    assert_ctrl_c_stops(tmp_path, ga, "design")

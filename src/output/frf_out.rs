@@ -64,7 +64,24 @@ fn held(r: &FrfReport, varied: usize) -> String {
 
 /// Every file of an FRF report: (path, bytes).
 pub fn frf_files(r: &FrfReport) -> Result<Vec<(String, Vec<u8>)>> {
+    frf_outputs(r, true)
+}
+
+/// The CSV files of an FRF report alone (no figures drawn): (path, bytes).
+pub fn frf_tables(r: &FrfReport) -> Result<Vec<(String, Vec<u8>)>> {
+    frf_outputs(r, false)
+}
+
+/// The CSVs of an FRF report and, with `figures`, its figures.
+fn frf_outputs(r: &FrfReport, figures: bool) -> Result<Vec<(String, Vec<u8>)>> {
     let f = &r.frequencies_hz;
+    let draw = |stem: &str, title: String, panels: Vec<Panel>| -> Result<Vec<(String, Vec<u8>)>> {
+        if figures {
+            figure::files(stem, &Plot::Lines(Figure { title, panels }))
+        } else {
+            Ok(Vec::new())
+        }
+    };
     let mut files = Vec::new();
     let mut header = vec!["frequency_hz".to_string(), "bare_building".to_string()];
     header.extend(r.designs.iter().map(|(l, _)| l.clone()));
@@ -77,7 +94,7 @@ pub fn frf_files(r: &FrfReport) -> Result<Vec<(String, Vec<u8>)>> {
         "Floor {} amplitude ratio of the small-angle model\nthe bare building and each design",
         r.response_floor
     );
-    files.extend(figure::files("frf", &Plot::Lines(Figure { title, panels: vec![frf_panel(r, curves)] }))?);
+    files.extend(draw("frf", title, vec![frf_panel(r, curves)])?);
     for fam in &r.families {
         let stem = format!("frf_mu{}_{}", fam.absorber, fam.method.label());
         let labels: Vec<String> = fam.mass_ratios.iter().map(|m| format!("mu{}={m:.4}", fam.absorber)).collect();
@@ -97,7 +114,7 @@ pub fn frf_files(r: &FrfReport) -> Result<Vec<(String, Vec<u8>)>> {
             fam.method.label(),
             held(r, fam.absorber)
         );
-        files.extend(figure::files(&stem, &Plot::Lines(Figure { title, panels: vec![frf_panel(r, curves)] }))?);
+        files.extend(draw(&stem, title, vec![frf_panel(r, curves)])?);
         if fam.histories.iter().any(|h| !h.is_empty()) {
             let stem = format!("ga_history_mu{}", fam.absorber);
             let gens: Vec<Vec<f64>> =
@@ -130,7 +147,7 @@ pub fn frf_files(r: &FrfReport) -> Result<Vec<(String, Vec<u8>)>> {
                 subscript(fam.absorber),
                 held(r, fam.absorber)
             );
-            files.extend(figure::files(&stem, &Plot::Lines(Figure { title, panels }))?);
+            files.extend(draw(&stem, title, panels)?);
         }
     }
     Ok(files)

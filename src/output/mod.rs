@@ -17,7 +17,7 @@ mod table;
 
 pub use csv_out::{history_columns, history_csv, history_values};
 pub use design_out::{design_csv, design_json, design_table, ga_history_csv};
-pub use frf_out::{frf_files, frf_summary};
+pub use frf_out::{frf_files, frf_summary, frf_tables};
 pub use identify_out::{amplitude_ratio_csv, identify_files, identify_json, identify_table};
 pub use json::summary_json;
 pub use spectrum_out::{spectrum_csv, spectrum_files, spectrum_table};
