@@ -26,5 +26,10 @@ fn benches(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(design, benches);
+// No plots: criterion's plotters backend finds no font beside the project's own plotters set-up.
+criterion_group! {
+    name = design;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
 criterion_main!(design);

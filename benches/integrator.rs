@@ -1,11 +1,18 @@
 //! Cost per Newmark step of the paper's 4-DOF model under Kobe (nonlinear and linear pendulum)
-//! and of the bare building, reported as steps per second by criterion.
+//! and of the bare building, reported as steps per second by criterion (elements = design
+//! steps): the general driver (`general`), the fixed-size path a single `seismic run` takes
+//! (`single`), and four designs stepped in lockstep lanes as a sweep steps them (`lanes`).
+//! One thread throughout (no rayon inside a run).
+
+#[path = "../tests/common/designs.rs"]
+mod designs;
 
 use std::path::Path;
 
+use designs::design;
+
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use seismic::app;
-use seismic::design::Designer;
 use seismic::metrics::{Layout, ResponseRecorder};
 use seismic::model::{Equations, Model, Structure};
 use seismic::scenario::Scenario;
@@ -14,33 +21,54 @@ use seismic::solver::{Newmark, NewmarkSettings};
 fn benches(c: &mut Criterion) {
     let s = Scenario::load(Path::new("scenarios/kobe.toml")).unwrap();
     let ground = app::load_records(&s).unwrap().remove(0);
-    let designer = Designer::new(&s.building, &s.absorbers, 9.81, 2, &s.design).unwrap();
-    let absorbers: Vec<_> =
-        designer.design(&|i| s.absorbers[i].tuning, None).unwrap().absorbers.iter().map(|d| d.absorber).collect();
     let mut group = c.benchmark_group("newmark_kobe");
     group.sample_size(20);
-    for (label, pendulum) in [("nonlinear", Equations::Nonlinear), ("linear", Equations::Linear)] {
-        let model = Structure::new(&s.building, absorbers.clone(), pendulum, 9.81).unwrap();
+    for (label, equations) in [("nonlinear", Equations::Nonlinear), ("linear", Equations::Linear)] {
+        let mut analysis = s.analysis.clone();
+        analysis.equations = equations;
+        let model = Structure::new(&s.building, design(&s, 1.0), equations, 9.81).unwrap();
         let n = app::substeps(&model, ground.dt_s(), None);
-        group.throughput(Throughput::Elements(ground.step_count(n) as u64));
-        group.bench_function(label, |b| {
+        let steps = ground.step_count(n) as u64;
+        group.throughput(Throughput::Elements(steps));
+        group.bench_function(format!("{label}/general"), |b| {
             b.iter(|| {
                 let mut rec = ResponseRecorder::new(Layout::of(&model, 2), model.dof_count(), None);
                 Newmark::new(NewmarkSettings::default()).integrate(&model, &ground, n, &mut rec).unwrap()
             })
         });
+        group.bench_function(format!("{label}/single"), |b| {
+            b.iter(|| {
+                let mut rec = ResponseRecorder::new(Layout::of(&model, 2), model.dof_count(), None);
+                app::simulate(&model, &ground, n, &analysis, &mut rec).unwrap()
+            })
+        });
+        // Four designs of a sweep (mass ratios 1, 1.1, 1.2 and 1.3 times the paper's) at one step.
+        let designs: Vec<Structure> = [1.0, 1.1, 1.2, 1.3]
+            .iter()
+            .map(|&k| Structure::new(&s.building, design(&s, k), equations, 9.81).unwrap())
+            .collect();
+        let lanes: Vec<&Structure> = designs.iter().collect();
+        group.throughput(Throughput::Elements(4 * steps));
+        group.bench_function(format!("{label}/lanes"), |b| {
+            b.iter(|| app::simulate_lanes(&lanes, &ground, n, &analysis).unwrap().unwrap())
+        });
     }
     let bare = Structure::bare(&s.building, 9.81).unwrap();
     let n = app::substeps(&bare, ground.dt_s(), None);
     group.throughput(Throughput::Elements(ground.step_count(n) as u64));
-    group.bench_function("bare", |b| {
+    group.bench_function("bare/single", |b| {
         b.iter(|| {
             let mut rec = ResponseRecorder::new(Layout::of(&bare, 2), bare.dof_count(), None);
-            Newmark::new(NewmarkSettings::default()).integrate(&bare, &ground, n, &mut rec).unwrap()
+            app::simulate(&bare, &ground, n, &s.analysis, &mut rec).unwrap()
         })
     });
     group.finish();
 }
 
-criterion_group!(integrator, benches);
+// No plots: criterion's plotters backend finds no font beside the project's own plotters set-up.
+criterion_group! {
+    name = integrator;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
 criterion_main!(integrator);

@@ -22,5 +22,10 @@ fn benches(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(sweep, benches);
+// No plots: criterion's plotters backend finds no font beside the project's own plotters set-up.
+criterion_group! {
+    name = sweep;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
 criterion_main!(sweep);

@@ -4,12 +4,116 @@
 //! or not. Trailing DOFs that couple only to the others (the absorbers, each on its own floor)
 //! are condensed out exactly at every frequency, so the complex solve is the size of the floors.
 
-use nalgebra::{Complex, DMatrix};
-
+use crate::lanes::{F64x4, Real};
 use crate::model::LinearSystem;
-use crate::solver::dense::solve_in_place;
 
-/// A linear system ready for repeated frequency-response evaluations without allocation.
+/// A complex number whose parts hold one value or one per lane ([`crate::lanes`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct Cx<T> {
+    re: T,
+    im: T,
+}
+
+impl<T: Real> Cx<T> {
+    #[inline(always)]
+    fn new(re: T, im: T) -> Self {
+        Self { re, im }
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self::new(self.re + o.re, self.im + o.im)
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.re - o.re, self.im - o.im)
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Self::new(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
+    }
+    /// `self / o` as `self · conj(o) / |o|²`.
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        let d = o.re * o.re + o.im * o.im;
+        Self::new((self.re * o.re + self.im * o.im) / d, (self.im * o.re - self.re * o.im) / d)
+    }
+    /// `|re| + |im|`: the pivoting size.
+    #[inline(always)]
+    fn norm1(self) -> T {
+        self.re.abs() + self.im.abs()
+    }
+    /// `where ? a : b`, lanewise.
+    #[inline(always)]
+    fn select(mask: T::Mask, a: Self, b: Self) -> Self {
+        Self::new(T::select(mask, a.re, b.re), T::select(mask, a.im, b.im))
+    }
+}
+
+/// Gaussian elimination with partial pivoting on the `p × p` system in `a` (row-major) and `b`,
+/// lanewise; overwrites `b` with the solution. The mask holds where a lane's matrix is singular
+/// to working precision (a pivot below `1e-14` of the largest entry).
+fn solve_pivoted<T: Real>(a: &mut [Cx<T>], b: &mut [Cx<T>], p: usize) -> T::Mask {
+    let mut scale = T::splat(0.0);
+    for v in a.iter() {
+        scale = v.norm1().max_nan(scale);
+    }
+    let tiny = T::splat(1e-14) * scale;
+    let mut singular = !scale.finite() | !scale.greater(T::splat(0.0));
+    for col in 0..p {
+        // The first row with the largest pivot, lanewise, swapped into row `col`.
+        let (mut best, mut at) = (a[col * p + col].norm1(), T::splat(col as f64));
+        for row in col + 1..p {
+            let size = a[row * p + col].norm1();
+            let larger = size.greater(best);
+            best = T::select(larger, size, best);
+            at = T::select(larger, T::splat(row as f64), at);
+        }
+        singular = singular | !best.greater(tiny);
+        for row in col + 1..p {
+            let swap = at.equals(T::splat(row as f64));
+            for k in col..p {
+                let (x, y) = (a[col * p + k], a[row * p + k]);
+                a[col * p + k] = Cx::select(swap, y, x);
+                a[row * p + k] = Cx::select(swap, x, y);
+            }
+            let (x, y) = (b[col], b[row]);
+            b[col] = Cx::select(swap, y, x);
+            b[row] = Cx::select(swap, x, y);
+        }
+        let inv = Cx::new(T::splat(1.0), T::splat(0.0)).div(a[col * p + col]);
+        for row in col + 1..p {
+            let factor = a[row * p + col].mul(inv);
+            for k in col + 1..p {
+                a[row * p + k] = a[row * p + k].sub(factor.mul(a[col * p + k]));
+            }
+            b[row] = b[row].sub(factor.mul(b[col]));
+        }
+    }
+    for row in (0..p).rev() {
+        let mut s = b[row];
+        for k in row + 1..p {
+            s = s.sub(a[row * p + k].mul(b[k]));
+        }
+        b[row] = s.div(a[row * p + row]);
+    }
+    singular
+}
+
+/// Work space of one evaluation: the condensed matrix and right-hand side.
+#[derive(Debug, Clone)]
+struct Work<T> {
+    a: Vec<Cx<T>>,
+    b: Vec<Cx<T>>,
+}
+
+impl<T: Real> Work<T> {
+    fn new(p: usize) -> Self {
+        Self { a: vec![Cx::default(); p * p], b: vec![Cx::default(); p] }
+    }
+}
+
+/// A linear system ready for repeated frequency-response evaluations without allocation, one
+/// frequency at a time or four at once in lanes (the same arithmetic, lanewise).
 #[derive(Debug, Clone)]
 pub struct FrequencyResponse {
     /// K, M, C and b, column-major, for a cache-friendly assembly of `K − ω² M + i ω C`.
@@ -21,8 +125,10 @@ pub struct FrequencyResponse {
     n: usize,
     retained: usize,
     response_dof: usize,
-    work: DMatrix<Complex<f64>>,
-    rhs: Vec<Complex<f64>>,
+    /// Per condensed DOF, the retained DOFs it couples to.
+    couplings: Vec<Vec<usize>>,
+    one: Work<f64>,
+    four: Work<F64x4>,
 }
 
 /// The largest amplitude ratio in a band and where it is.
@@ -39,6 +145,10 @@ impl FrequencyResponse {
     pub fn new(system: LinearSystem, response_dof: usize) -> Self {
         let n = system.mass.nrows();
         let retained = Self::retained_count(&system).max(response_dof + 1).min(n);
+        let coupled =
+            |i: usize, j: usize| [&system.mass, &system.damping, &system.stiffness].iter().any(|m| m[(i, j)] != 0.0);
+        let couplings =
+            (retained..n).map(|a| (0..retained).filter(|&i| coupled(i, a) || coupled(a, i)).collect()).collect();
         Self {
             stiffness: system.stiffness.as_slice().to_vec(),
             mass: system.mass.as_slice().to_vec(),
@@ -47,8 +157,9 @@ impl FrequencyResponse {
             n,
             retained,
             response_dof,
-            work: DMatrix::zeros(retained, retained),
-            rhs: vec![Complex::new(0.0, 0.0); retained],
+            couplings,
+            one: Work::new(retained),
+            four: Work::new(retained),
         }
     }
 
@@ -59,10 +170,41 @@ impl FrequencyResponse {
         (1..=n).find(|&p| (p..n).all(|i| (p..n).all(|j| i == j || !coupled(i, j)))).unwrap_or(n)
     }
 
-    /// Entry (i, j) of `K − ω² M + i ω C`.
-    fn dynamic_stiffness(&self, i: usize, j: usize, w: f64) -> Complex<f64> {
+    /// Entry (i, j) of `K − ω² M + i ω C` at `ω` (`w2 = ω²`).
+    #[inline(always)]
+    fn dynamic_stiffness<T: Real>(&self, i: usize, j: usize, w: T, w2: T) -> Cx<T> {
         let k = i + j * self.n;
-        Complex::new(self.stiffness[k] - w * w * self.mass[k], w * self.damping[k])
+        Cx::new(T::splat(self.stiffness[k]) - w2 * T::splat(self.mass[k]), w * T::splat(self.damping[k]))
+    }
+
+    /// `|X_abs / X_g|` at circular frequencies `w` (rad/s, not zero), lanewise; NaN where the
+    /// system is singular.
+    fn amplitude<T: Real>(&self, w: T, work: &mut Work<T>) -> T {
+        let (n, p) = (self.n, self.retained);
+        let w2 = w * w;
+        for i in 0..p {
+            for j in 0..p {
+                work.a[i * p + j] = self.dynamic_stiffness(i, j, w, w2);
+            }
+            work.b[i] = Cx::new(w2 * T::splat(self.influence[i]), T::splat(0.0));
+        }
+        // Condense each trailing DOF a: A_rr −= A_ra A_ar / A_aa, b_r −= A_ra b_a / A_aa.
+        for (a, rows) in (p..n).zip(&self.couplings) {
+            let inv = Cx::new(T::splat(1.0), T::splat(0.0)).div(self.dynamic_stiffness(a, a, w, w2));
+            let b_a = Cx::new(w2 * T::splat(self.influence[a]), T::splat(0.0)).mul(inv);
+            for &i in rows {
+                let a_ia = self.dynamic_stiffness(i, a, w, w2);
+                for &j in rows {
+                    let a_aj = self.dynamic_stiffness(a, j, w, w2);
+                    work.a[i * p + j] = work.a[i * p + j].sub(a_ia.mul(a_aj).mul(inv));
+                }
+                work.b[i] = work.b[i].sub(a_ia.mul(b_a));
+            }
+        }
+        let singular = solve_pivoted(&mut work.a, &mut work.b, p);
+        let x = work.b[self.response_dof].add(Cx::new(T::splat(1.0), T::splat(0.0)));
+        let amplitude = (x.re * x.re + x.im * x.im).to_sqrt();
+        T::select(singular | !amplitude.finite(), T::splat(f64::NAN), amplitude)
     }
 
     /// `|X_abs / X_g|` at `frequency_hz` (Hz); NaN where the system is singular.
@@ -71,45 +213,37 @@ impl FrequencyResponse {
         if w == 0.0 {
             return 1.0;
         }
-        let (n, p) = (self.n, self.retained);
-        for j in 0..p {
-            for i in 0..p {
-                self.work[(i, j)] = self.dynamic_stiffness(i, j, w);
-            }
-            self.rhs[j] = Complex::new(w * w * self.influence[j], 0.0);
+        let mut work = std::mem::replace(&mut self.one, Work::new(0));
+        let amplitude = self.amplitude(w, &mut work);
+        self.one = work;
+        amplitude
+    }
+
+    /// [`FrequencyResponse::amplitude_ratio`] at every frequency of `frequencies_hz`, four at a
+    /// time in lanes (each value the same as alone).
+    fn amplitude_ratios(&mut self, frequencies_hz: &[f64]) -> Vec<f64> {
+        let mut work = std::mem::replace(&mut self.four, Work::new(0));
+        let mut out = Vec::with_capacity(frequencies_hz.len());
+        for chunk in frequencies_hz.chunks(F64x4::LANES) {
+            let w = F64x4::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
+            let a = self.amplitude(w, &mut work);
+            out.extend(chunk.iter().enumerate().map(|(l, &f)| if f == 0.0 { 1.0 } else { a.lane(l) }));
         }
-        // Condense each trailing DOF a: A_rr −= A_ra A_ar / A_aa, b_r −= A_ra b_a / A_aa.
-        for a in p..n {
-            let inv = Complex::new(1.0, 0.0) / self.dynamic_stiffness(a, a, w);
-            let b_a = Complex::new(w * w * self.influence[a], 0.0) * inv;
-            for i in 0..p {
-                let a_ia = self.dynamic_stiffness(i, a, w);
-                if a_ia == Complex::new(0.0, 0.0) {
-                    continue;
-                }
-                for j in 0..p {
-                    let a_aj = self.dynamic_stiffness(a, j, w);
-                    self.work[(i, j)] -= a_ia * a_aj * inv;
-                }
-                self.rhs[i] -= a_ia * b_a;
-            }
-        }
-        if !solve_in_place(&mut self.work, &mut self.rhs) {
-            return f64::NAN;
-        }
-        (self.rhs[self.response_dof] + 1.0).norm()
+        self.four = work;
+        out
     }
 
     /// Amplitude ratios over `frequencies_hz`.
     pub fn curve(&mut self, frequencies_hz: &[f64]) -> Vec<f64> {
-        frequencies_hz.iter().map(|&f| self.amplitude_ratio(f)).collect()
+        self.amplitude_ratios(frequencies_hz)
     }
 
     /// The largest amplitude ratio in `[lo_hz, hi_hz]`: a grid of `grid` intervals, then a
     /// golden-section refinement around every grid maximum (interior or at an end).
     pub fn band_peak(&mut self, lo_hz: f64, hi_hz: f64, grid: usize) -> Peak {
         let step = (hi_hz - lo_hz) / grid as f64;
-        let values: Vec<f64> = (0..=grid).map(|i| self.amplitude_ratio(lo_hz + step * i as f64)).collect();
+        let grid_hz: Vec<f64> = (0..=grid).map(|i| lo_hz + step * i as f64).collect();
+        let values = self.amplitude_ratios(&grid_hz);
         let mut best = Peak { frequency_hz: lo_hz, amplitude: f64::NEG_INFINITY };
         for i in 0..=grid {
             let left = if i == 0 { f64::NEG_INFINITY } else { values[i - 1] };

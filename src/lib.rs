@@ -34,6 +34,7 @@ pub mod design;
 pub mod error;
 pub mod input;
 pub mod interrupt;
+pub mod lanes;
 pub mod metrics;
 pub mod model;
 pub mod numbers;

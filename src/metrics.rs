@@ -1,5 +1,6 @@
 //! Response measures: recorders that see each committed step, J1 and its companions.
 
+use crate::lanes::Real;
 use crate::model::{Absorber, Attachment, Device, Model, StateRef, StrokeMeasure, Structure};
 use crate::solver::Recorder;
 
@@ -121,13 +122,89 @@ impl History {
     }
 }
 
+/// Running peaks of a response, lanewise: one design (`f64`) or one per lane ([`crate::lanes`]).
+#[derive(Debug, Clone)]
+struct PeakTracker<T> {
+    /// max |q_i| per DOF (m or rad).
+    displacement: Vec<T>,
+    /// max |ẍ_j + a_g| per floor, m/s².
+    floor_acceleration_m_s2: Vec<T>,
+    /// max |x_j − x_{j−1}| per storey, m.
+    drift_m: Vec<T>,
+    /// Per device, max |stroke| (m or rad) and max |velocity| of its own DOF.
+    stroke: Vec<T>,
+    velocity: Vec<T>,
+    /// Σ x_r² of the response floor, m², over `count` commits.
+    sum_sq: T,
+    count: usize,
+}
+
+/// `*peak = x` where `x > *peak`, lanewise.
+#[inline(always)]
+fn raise<T: Real>(peak: &mut T, x: T) {
+    *peak = T::select(x.greater(*peak), x, *peak);
+}
+
+impl<T: Real> PeakTracker<T> {
+    fn new(layout: &Layout, dofs: usize) -> Self {
+        let zeros = |n: usize| vec![T::splat(0.0); n];
+        let devices = layout.absorbers.len();
+        Self {
+            displacement: zeros(dofs),
+            floor_acceleration_m_s2: zeros(layout.floors),
+            drift_m: zeros(layout.floors),
+            stroke: zeros(devices),
+            velocity: zeros(devices),
+            sum_sq: T::splat(0.0),
+            count: 0,
+        }
+    }
+
+    #[inline(always)]
+    fn commit(&mut self, layout: &Layout, a_g: f64, s: StateRef<T>) {
+        for (peak, &x) in self.displacement.iter_mut().zip(s.q) {
+            raise(peak, x.abs());
+        }
+        let nf = layout.floors;
+        let a_g = T::splat(a_g);
+        let mut below = T::splat(0.0);
+        let floors = self.drift_m.iter_mut().zip(self.floor_acceleration_m_s2.iter_mut());
+        for ((drift, acc), (&x, &a)) in floors.zip(s.q[..nf].iter().zip(&s.a[..nf])) {
+            raise(drift, (x - below).abs());
+            raise(acc, (a + a_g).abs());
+            below = x;
+        }
+        let devices = self.stroke.iter_mut().zip(self.velocity.iter_mut()).zip(&layout.absorbers);
+        for ((stroke, velocity), (device, at)) in devices {
+            raise(stroke, device.device().stroke_inlined(at, s.q).abs());
+            raise(velocity, s.v[at.own].abs());
+        }
+        let x = s.q[layout.response_floor - 1];
+        self.sum_sq += x * x;
+        self.count += 1;
+    }
+
+    /// The peaks of lane `l`.
+    fn peaks(&self, layout: &Layout, l: usize) -> Peaks {
+        let lane = |v: &[T]| v.iter().map(|x| x.lane(l)).collect::<Vec<f64>>();
+        Peaks {
+            displacement: lane(&self.displacement),
+            floor_absolute_acceleration_m_s2: lane(&self.floor_acceleration_m_s2),
+            drift_m: lane(&self.drift_m),
+            rms_response_m: (self.sum_sq.lane(l) / self.count.max(1) as f64).sqrt(),
+            absorber_stroke: lane(&self.stroke),
+            absorber_velocity: lane(&self.velocity),
+            response_floor: layout.response_floor,
+            absorber_measures: layout.absorbers.iter().map(|(a, _)| a.stroke_measure()).collect(),
+        }
+    }
+}
+
 /// Tracks peaks and (optionally) a decimated history.
 #[derive(Debug, Clone)]
 pub struct ResponseRecorder {
     layout: Layout,
-    peaks: Peaks,
-    sum_sq: f64,
-    count: usize,
+    peaks: PeakTracker<f64>,
     keep_every: Option<usize>,
     /// Commits left before the next one kept in the history.
     until_kept: usize,
@@ -137,77 +214,28 @@ pub struct ResponseRecorder {
 impl ResponseRecorder {
     /// A recorder for `layout` with `dofs` DOFs; `keep_every = Some(k)` keeps every k-th step.
     pub fn new(layout: Layout, dofs: usize, keep_every: Option<usize>) -> Self {
-        let peaks = Peaks {
-            displacement: vec![0.0; dofs],
-            floor_absolute_acceleration_m_s2: vec![0.0; layout.floors],
-            drift_m: vec![0.0; layout.floors],
-            rms_response_m: 0.0,
-            absorber_stroke: vec![0.0; layout.absorbers.len()],
-            absorber_velocity: vec![0.0; layout.absorbers.len()],
-            response_floor: layout.response_floor,
-            absorber_measures: layout.absorbers.iter().map(|(a, _)| a.stroke_measure()).collect(),
-        };
-        let floors = layout.floors;
-        let absorber_count = layout.absorbers.len();
+        let (floor_count, absorber_count) = (layout.floors, layout.absorbers.len());
         Self {
+            peaks: PeakTracker::new(&layout, dofs),
             layout,
-            peaks,
-            sum_sq: 0.0,
-            count: 0,
             keep_every,
             until_kept: 0,
-            history: History { dof_count: dofs, floor_count: floors, absorber_count, ..History::default() },
+            history: History { dof_count: dofs, floor_count, absorber_count, ..History::default() },
         }
     }
 
     /// The peaks and the history seen so far.
-    pub fn finish(mut self) -> (Peaks, History) {
-        self.peaks.rms_response_m = (self.sum_sq / self.count.max(1) as f64).sqrt();
-        (self.peaks, self.history)
+    pub fn finish(self) -> (Peaks, History) {
+        (self.peaks.peaks(&self.layout, 0), self.history)
     }
 }
 
 impl Recorder for ResponseRecorder {
     fn commit(&mut self, t_s: f64, a_g: f64, s: StateRef) {
-        let p = &mut self.peaks;
-        for (peak, x) in p.displacement.iter_mut().zip(s.q) {
-            let x = x.abs();
-            if x > *peak {
-                *peak = x;
-            }
-        }
-        let nf = self.layout.floors;
-        let mut below = 0.0;
-        let floors = p
-            .drift_m
-            .iter_mut()
-            .zip(p.floor_absolute_acceleration_m_s2.iter_mut())
-            .zip(s.q[..nf].iter().zip(&s.a[..nf]));
-        for ((drift, acc), (&x, &a)) in floors {
-            let (d, g) = ((x - below).abs(), (a + a_g).abs());
-            if d > *drift {
-                *drift = d;
-            }
-            if g > *acc {
-                *acc = g;
-            }
-            below = x;
-        }
-        let devices = p.absorber_stroke.iter_mut().zip(p.absorber_velocity.iter_mut()).zip(&self.layout.absorbers);
-        for ((stroke, velocity), (device, at)) in devices {
-            let x = device.device().stroke(at, s.q).abs();
-            if x > *stroke {
-                *stroke = x;
-            }
-            let v = s.v[at.own].abs();
-            if v > *velocity {
-                *velocity = v;
-            }
-        }
-        let x = s.q[self.layout.response_floor - 1];
-        self.sum_sq += x * x;
+        self.peaks.commit(&self.layout, a_g, s);
         if let Some(k) = self.keep_every {
             if self.until_kept == 0 {
+                let nf = self.layout.floors;
                 self.history.time_s.push(t_s);
                 self.history.ground_m_s2.push(a_g);
                 self.history.q.extend_from_slice(s.q);
@@ -217,7 +245,33 @@ impl Recorder for ResponseRecorder {
             }
             self.until_kept -= 1;
         }
-        self.count += 1;
+    }
+}
+
+/// Tracks the peaks of several designs stepped in lockstep, one per lane of `T`.
+#[derive(Debug, Clone)]
+pub struct LanePeaks<T> {
+    layout: Layout,
+    peaks: PeakTracker<T>,
+}
+
+impl<T: Real> LanePeaks<T> {
+    /// A recorder for designs of layout `layout` (any lane's: strokes depend on it alone) with
+    /// `dofs` DOFs.
+    pub fn new(layout: Layout, dofs: usize) -> Self {
+        Self { peaks: PeakTracker::new(&layout, dofs), layout }
+    }
+
+    /// The peaks of every lane, in lane order.
+    pub fn finish(self) -> Vec<Peaks> {
+        (0..T::LANES).map(|l| self.peaks.peaks(&self.layout, l)).collect()
+    }
+}
+
+impl<T: Real> Recorder<T> for LanePeaks<T> {
+    #[inline(always)]
+    fn commit(&mut self, _t_s: f64, a_g: f64, s: StateRef<T>) {
+        self.peaks.commit(&self.layout, a_g, s);
     }
 }
 

@@ -7,10 +7,11 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::app::{check_records, check_work, in_scenario, runs_of_design, J1Evaluator};
-use crate::design::Designer;
+use crate::app::{check_records, check_work, in_scenario, runs_of_design, J1Evaluator, Sample};
+use crate::design::{Design, Designer};
 use crate::design::{MassSpec, TuningName};
 use crate::error::{Error, Result};
+use crate::lanes::{F64x4, Real};
 use crate::model::{Absorber, Structure};
 use crate::record::GroundMotion;
 use crate::scenario::{Scenario, SweepMode};
@@ -128,25 +129,36 @@ pub fn points(scenario: &Scenario) -> Vec<SweepPoint> {
     points
 }
 
-/// The rows of one point and design.
-fn run_job(
-    scenario: &Scenario,
-    point: &SweepPoint,
-    design_index: usize,
-    evaluators: &[(f64, J1Evaluator)],
-    names: &[String],
-    sources: &[String],
-) -> Vec<SweepRow> {
-    let method = scenario.sweep.designs[design_index];
+/// The designs of one point and method: the scenario's absorbers with the point's mass ratios.
+fn point_specs(scenario: &Scenario, point: &SweepPoint) -> Vec<crate::design::AbsorberSpec> {
     let mut specs = scenario.absorbers.clone();
     for &(i, mu) in &point.ratios {
         specs[i].mass = MassSpec::Ratio(mu);
     }
+    specs
+}
+
+/// The absorbers `method` designs at `point`. Every point's GA runs from the scenario's own
+/// seed: a row is what a single run of that point gives, whatever thread computed it.
+fn design_job(scenario: &Scenario, point: &SweepPoint, method: TuningName, first: &J1Evaluator) -> Result<Design> {
+    let specs = point_specs(scenario, point);
+    let a = &scenario.analysis;
+    Designer::new(&scenario.building, &specs, a.gravity_m_s2, a.response_floor, &scenario.design)
+        .and_then(|d| {
+            let rule = |i: usize| if specs[i].tuning == TuningName::Manual { TuningName::Manual } else { method };
+            d.design(&rule, Some(&|abs: &[Absorber]| first.mean_j1(abs)))
+        })
+        .map_err(|e| in_scenario(scenario, e))
+}
+
+/// A row of `point` and `method` under `record` at `scale`, with nothing computed yet.
+fn blank_row(scenario: &Scenario, point: &SweepPoint, method: TuningName, record: &str, scale: f64) -> SweepRow {
+    let specs = point_specs(scenario, point);
     let ratio = |i: usize| match specs.get(i).map(|a| a.mass) {
         Some(MassSpec::Ratio(m)) => Some(m),
         _ => None,
     };
-    let row = |record: &str, scale: f64| SweepRow {
+    SweepRow {
         point: point.index,
         line: point.line.clone(),
         record: record.to_string(),
@@ -163,42 +175,59 @@ fn run_job(
         j1_error_estimate: None,
         warnings: String::new(),
         source: String::new(),
-    };
-    // Every point's GA runs from the scenario's own seed: a row is what a single run of that
-    // point gives, whatever thread computed it.
-    let a = &scenario.analysis;
-    let designed = Designer::new(&scenario.building, &specs, a.gravity_m_s2, a.response_floor, &scenario.design)
-        .and_then(|d| {
-            let rule = |i: usize| if specs[i].tuning == TuningName::Manual { TuningName::Manual } else { method };
-            let first = &evaluators[0].1;
-            d.design(&rule, Some(&|abs: &[Absorber]| first.mean_j1(abs)))
-        })
-        .map_err(|e| in_scenario(scenario, e));
-    let mut rows = Vec::new();
-    for (scale, evaluator) in evaluators {
-        for (i, name) in names.iter().enumerate() {
-            let mut r = row(name, *scale);
-            r.source = sources[i].clone();
-            match &designed {
-                Err(e) => r.status = e.to_string(),
-                Ok(d) => {
-                    r.frf_cost = Some(d.cost);
-                    let absorbers: Vec<Absorber> = d.absorbers.iter().map(|x| x.absorber).collect();
-                    match evaluator.evaluate(&absorbers, i) {
-                        Ok(s) => {
-                            r.j1 = Some(s.j1);
-                            r.peak_response_m = Some(s.peak_m);
-                            r.peak_response_uncontrolled_m = Some(s.peak_uncontrolled_m);
-                            r.max_stroke = s.max_stroke;
-                            r.j1_error_estimate = s.j1_error_estimate;
-                            r.warnings = s.warnings.join("; ");
+    }
+}
+
+/// The rows of several (point, design) jobs, in job, scale, record order: each job is designed,
+/// then the designs' time histories under each record run together (in lockstep lanes where
+/// their layouts allow, [`J1Evaluator::evaluate_all`]), each equal to its own single run.
+fn run_jobs(
+    scenario: &Scenario,
+    jobs: &[(&SweepPoint, usize)],
+    evaluators: &[(f64, J1Evaluator)],
+    names: &[String],
+    sources: &[String],
+) -> Vec<Vec<SweepRow>> {
+    let method = |d: usize| scenario.sweep.designs[d];
+    let designed: Vec<Result<Design>> =
+        jobs.iter().map(|&(p, d)| design_job(scenario, p, method(d), &evaluators[0].1)).collect();
+    let ok: Vec<usize> = (0..jobs.len()).filter(|&j| designed[j].is_ok()).collect();
+    let absorbers: Vec<Vec<Absorber>> = ok
+        .iter()
+        .map(|&j| designed[j].as_ref().map(|d| d.absorbers.iter().map(|x| x.absorber).collect()).unwrap_or_default())
+        .collect();
+    // samples[scale][record][k]: the k-th designed job's sample.
+    let samples: Vec<Vec<Vec<Result<Sample>>>> =
+        evaluators.iter().map(|(_, e)| (0..names.len()).map(|i| e.evaluate_all(&absorbers, i)).collect()).collect();
+    let mut rows: Vec<Vec<SweepRow>> = Vec::with_capacity(jobs.len());
+    for (j, &(point, d)) in jobs.iter().enumerate() {
+        let mut job_rows = Vec::new();
+        for (s, (scale, _)) in evaluators.iter().enumerate() {
+            for (i, name) in names.iter().enumerate() {
+                let mut r = blank_row(scenario, point, method(d), name, *scale);
+                r.source = sources[i].clone();
+                match &designed[j] {
+                    Err(e) => r.status = e.to_string(),
+                    Ok(design) => {
+                        r.frf_cost = Some(design.cost);
+                        let k = ok.iter().position(|&x| x == j).expect("a designed job has samples");
+                        match &samples[s][i][k] {
+                            Ok(s) => {
+                                r.j1 = Some(s.j1);
+                                r.peak_response_m = Some(s.peak_m);
+                                r.peak_response_uncontrolled_m = Some(s.peak_uncontrolled_m);
+                                r.max_stroke = s.max_stroke;
+                                r.j1_error_estimate = s.j1_error_estimate;
+                                r.warnings = s.warnings.join("; ");
+                            }
+                            Err(e) => r.status = e.to_string(),
                         }
-                        Err(e) => r.status = e.to_string(),
                     }
                 }
+                job_rows.push(r);
             }
-            rows.push(r);
         }
+        rows.push(job_rows);
     }
     rows
 }
@@ -302,19 +331,28 @@ pub fn sweep_with(
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = jobs.len();
     (hooks.progress)(0, total);
-    let rows: Vec<Vec<SweepRow>> = jobs
-        .par_iter()
-        .map(|&(p, d)| {
-            let rows = previous(p, d).unwrap_or_else(|| {
-                let rows = run_job(scenario, p, d, &evaluators, &names, &sources);
-                (hooks.finished)(&rows);
-                rows
-            });
-            (hooks.progress)(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, total);
-            rows
+    // Jobs go in chunks of one lane group: the chunk's designs step their records together.
+    let rows: Vec<Vec<Vec<SweepRow>>> = jobs
+        .par_chunks(F64x4::LANES)
+        .map(|chunk| {
+            let todo: Vec<(&SweepPoint, usize)> =
+                chunk.iter().copied().filter(|&(p, d)| previous(p, d).is_none()).collect();
+            let mut computed = run_jobs(scenario, &todo, &evaluators, &names, &sources).into_iter();
+            chunk
+                .iter()
+                .map(|&(p, d)| {
+                    let rows = previous(p, d).unwrap_or_else(|| {
+                        let rows = computed.next().expect("one computed job per job to do");
+                        (hooks.finished)(&rows);
+                        rows
+                    });
+                    (hooks.progress)(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, total);
+                    rows
+                })
+                .collect()
         })
         .collect();
-    Ok(rows.into_iter().flatten().collect())
+    Ok(rows.into_iter().flatten().flatten().collect())
 }
 
 /// [`sweep_with`] from scratch, reading the records and reporting progress only.

@@ -2,6 +2,7 @@
 //! once (what the sweeps and the J1-minimising design call many times).
 
 use super::*;
+use crate::lanes::{F64x4, Real};
 
 /// J1 and the peaks behind it, for one record.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,11 +70,26 @@ impl<'a> J1Evaluator<'a> {
     /// J1 and peaks of `absorbers` under record `i`, at the step the scenario's accuracy
     /// control settles on (as a single `seismic run` reports them).
     pub fn evaluate(&self, absorbers: &[Absorber], i: usize) -> Result<Sample> {
+        let structure = self.bare.with_absorbers(absorbers.to_vec(), self.analysis.equations)?;
+        self.evaluate_structure(&structure, absorbers, i, &HashMap::new())
+    }
+
+    /// [`J1Evaluator::evaluate`] of `structure` (the building with `absorbers`), taking the
+    /// controlled peaks at a step count from `known` where they are there.
+    fn evaluate_structure(
+        &self,
+        structure: &Structure,
+        absorbers: &[Absorber],
+        i: usize,
+        known: &HashMap<usize, Peaks>,
+    ) -> Result<Sample> {
         let a = self.analysis;
-        let structure = self.bare.with_absorbers(absorbers.to_vec(), a.equations)?;
-        let control = step_control(&structure, self.records[i].dt_s(), a);
-        let c =
-            converge(control, |n| self.analyse(&structure, i, n), |(p, u)| [p.response_m() / u, p.response_m(), *u])?;
+        let control = step_control(structure, self.records[i].dt_s(), a);
+        let analyse = |n: usize| match known.get(&n) {
+            Some(p) => Ok((p.clone(), self.uncontrolled_peak(i, n)?)),
+            None => self.analyse(structure, i, n),
+        };
+        let c = converge(control, analyse, |(p, u)| [p.response_m() / u, p.response_m(), *u])?;
         let (peaks, peak_uncontrolled_m) = &c.result;
         let mut warnings = c.warnings.clone();
         warnings.extend(crate::plausibility::response_warnings(peaks, None, self.storey_height_m, absorbers));
@@ -85,6 +101,46 @@ impl<'a> J1Evaluator<'a> {
             j1_error_estimate: c.error_estimate,
             warnings,
         })
+    }
+
+    /// [`J1Evaluator::evaluate`] of every design in `designs` under record `i`, each result the
+    /// same as alone: the designs' runs at the steps their step control starts from (h and
+    /// h/2) go four at a time in lockstep lanes ([`simulate_lanes`]); a design whose lane
+    /// stopped, and any further refinement, runs alone.
+    pub fn evaluate_all(&self, designs: &[Vec<Absorber>], i: usize) -> Vec<Result<Sample>> {
+        let a = self.analysis;
+        let structures: Vec<Result<Structure>> =
+            designs.iter().map(|d| self.bare.with_absorbers(d.clone(), a.equations)).collect();
+        let mut known: Vec<HashMap<usize, Peaks>> = vec![HashMap::new(); designs.len()];
+        // Designs by the step count their control starts with (and its half, when estimated).
+        let mut by_steps: std::collections::BTreeMap<usize, Vec<usize>> = Default::default();
+        for (k, s) in structures.iter().enumerate() {
+            if let Ok(s) = s {
+                let c = step_control(s, self.records[i].dt_s(), a);
+                let runs = if c.estimate { vec![c.substeps, 2 * c.substeps] } else { vec![c.substeps] };
+                for n in runs {
+                    by_steps.entry(n).or_default().push(k);
+                }
+            }
+        }
+        for (n, ks) in by_steps {
+            for group in ks.chunks(F64x4::LANES).filter(|g| g.len() > 1) {
+                let models: Vec<&Structure> = group.iter().filter_map(|&k| structures[k].as_ref().ok()).collect();
+                if let Ok(Some(peaks)) = simulate_lanes(&models, &self.records[i], n, a) {
+                    for (&k, p) in group.iter().zip(peaks) {
+                        if let Some(p) = p {
+                            known[k].insert(n, p);
+                        }
+                    }
+                }
+            }
+        }
+        structures
+            .into_iter()
+            .zip(designs)
+            .zip(&known)
+            .map(|((s, d), known)| self.evaluate_structure(&s?, d, i, known))
+            .collect()
     }
 
     /// J1 of `absorbers` under record `i` from one analysis at the starting step (for design

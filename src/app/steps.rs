@@ -2,6 +2,10 @@
 //! the one call that steps a model by the scenario's integrator.
 
 use super::*;
+use crate::lanes::F64x4;
+use crate::metrics::LanePeaks;
+use crate::model::packed::{with_dofs, Packed, WithDofs};
+use crate::solver::{lockstep, IntegrationError, NewmarkSettings};
 
 /// Starting analysis steps per shortest natural period of the linearised model; the step
 /// control ([`crate::accuracy`]) refines from there until the estimated error meets the target.
@@ -56,9 +60,11 @@ pub fn shortest_period_s(model: &impl Model) -> f64 {
     }
 }
 
-/// Steps `model` through `ground` with the scenario's integrator.
-pub fn simulate<M: Model>(
-    model: &M,
+/// Steps `model` through `ground` with the scenario's integrator. Newmark on a model of at
+/// most [`MAX_PACKED_DOFS`](crate::model::MAX_PACKED_DOFS) DOFs takes the fixed-size path ([`lockstep`]), larger models the
+/// general driver.
+pub fn simulate(
+    model: &Structure,
     ground: &GroundMotion,
     substeps: usize,
     a: &AnalysisSettings,
@@ -66,7 +72,13 @@ pub fn simulate<M: Model>(
 ) -> Result<IntegrationStats> {
     let driver = a.newmark.driver();
     let stats = match a.integrator {
-        IntegratorName::Newmark => Newmark::new(a.newmark).integrate(model, ground, substeps, recorder)?,
+        IntegratorName::Newmark => {
+            let fixed = Alone { model, ground, substeps, settings: &a.newmark, recorder: &mut *recorder };
+            match with_dofs(model.dof_count(), fixed).flatten() {
+                Some(outcome) => outcome?,
+                None => Newmark::new(a.newmark).integrate(model, ground, substeps, recorder)?,
+            }
+        }
         IntegratorName::Hht => transient::integrate(model, &hht(a.alpha), &driver, ground, substeps, recorder)?,
         IntegratorName::GeneralizedAlpha => {
             transient::integrate(model, &generalized_alpha(a.rho_inf), &driver, ground, substeps, recorder)?
@@ -75,4 +87,65 @@ pub fn simulate<M: Model>(
         IntegratorName::Exact => exact::integrate(&LinearSystem::at_rest(model), ground, substeps, recorder)?,
     };
     Ok(stats)
+}
+
+/// One design stepped by the fixed-size Newmark path.
+struct Alone<'a, R> {
+    model: &'a Structure,
+    ground: &'a GroundMotion,
+    substeps: usize,
+    settings: &'a NewmarkSettings,
+    recorder: &'a mut R,
+}
+
+impl<R: Recorder> WithDofs for Alone<'_, R> {
+    type Output = Option<std::result::Result<IntegrationStats, IntegrationError>>;
+    fn call<const N: usize>(self) -> Self::Output {
+        let packed = Packed::<f64, N>::new(&[self.model])?;
+        Some(lockstep::integrate(&packed, self.settings, self.ground, self.substeps, self.recorder).and_then(
+            |outcome| match outcome.failures.into_iter().flatten().next() {
+                Some(e) => Err(e),
+                None => Ok(outcome.stats),
+            },
+        ))
+    }
+}
+
+/// Steps up to four designs of one layout (`models`) through `ground` in lockstep lanes by
+/// Newmark: per design its peaks, or None where its lane stopped (run it alone: its error, or
+/// a halved step, is its own). None when the path does not apply: another integrator, more
+/// than [`MAX_PACKED_DOFS`](crate::model::MAX_PACKED_DOFS) DOFs, layouts that differ.
+pub fn simulate_lanes(
+    models: &[&Structure],
+    ground: &GroundMotion,
+    substeps: usize,
+    a: &AnalysisSettings,
+) -> Result<Option<Vec<Option<Peaks>>>> {
+    let Some(first) = models.first() else { return Ok(None) };
+    if a.integrator != IntegratorName::Newmark {
+        return Ok(None);
+    }
+    let lanes = Lanes { models, ground, substeps, settings: &a.newmark, response_floor: a.response_floor };
+    Ok(with_dofs(first.dof_count(), lanes).flatten().transpose()?)
+}
+
+/// Several designs stepped by the fixed-size Newmark path in lockstep.
+struct Lanes<'a> {
+    models: &'a [&'a Structure],
+    ground: &'a GroundMotion,
+    substeps: usize,
+    settings: &'a NewmarkSettings,
+    response_floor: usize,
+}
+
+impl WithDofs for Lanes<'_> {
+    type Output = Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>>;
+    fn call<const N: usize>(self) -> Self::Output {
+        let packed = Packed::<F64x4, N>::new(self.models)?;
+        let mut rec = LanePeaks::<F64x4>::new(Layout::of(self.models[0], self.response_floor), N);
+        Some(lockstep::integrate(&packed, self.settings, self.ground, self.substeps, &mut rec).map(|outcome| {
+            let peaks = rec.finish();
+            (0..self.models.len()).map(|l| outcome.failures[l].is_none().then(|| peaks[l].clone())).collect()
+        }))
+    }
 }

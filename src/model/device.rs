@@ -8,6 +8,13 @@ use std::fmt::Debug;
 
 use super::devices::AnyDevice;
 use super::{Energies, StateRef, TangentWeights, Tuning};
+use crate::lanes::Real;
+
+/// How many numbers a device's equations read ([`Device::coefficients`]).
+pub const COEFFICIENTS: usize = 5;
+
+/// A device's coefficients ([`Device::coefficients`]).
+pub type Coefficients = [f64; COEFFICIENTS];
 
 /// Which equations the devices use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -105,8 +112,10 @@ pub trait Device: Debug + Send + Sync {
     fn parameters(&self) -> Vec<Parameter>;
     /// How its stroke is measured.
     fn stroke_measure(&self) -> StrokeMeasure;
-    /// Its stroke (m, or rad for an angle) at displacements `q`.
-    fn stroke(&self, at: &Attachment, q: &[f64]) -> f64;
+    /// Its stroke (m, or rad for an angle) at displacements `q`, lanewise.
+    fn stroke<T: Real>(&self, at: &Attachment, q: &[T]) -> T
+    where
+        Self: Sized;
     /// What is implausible about a response whose largest |stroke| is `stroke` (m or rad) and
     /// largest |velocity| of its own DOF `velocity` (m/s or rad/s), each as the end of a sentence
     /// that starts with the device (`swung past 90 degrees ...`); empty when it is fine.
@@ -117,16 +126,24 @@ pub trait Device: Debug + Send + Sync {
     fn damping_parameter(&self) -> usize;
     /// True when its equations in `equations` are linear in the state.
     fn is_linear(&self, equations: Equations) -> bool;
-    /// Adds its residual rows into `r` and its weighted tangent entries into `k` (flat,
-    /// column-major `n × n`), computing shared terms once for both.
-    fn add_terms(
+    /// Its parameters as the numbers [`Device::add_terms`] reads (a kind's own order, products
+    /// formed once), for a device at `at`.
+    fn coefficients(&self, at: &Attachment) -> Coefficients;
+    /// Adds the residual rows into `r` and the weighted tangent entries into `k` (flat,
+    /// column-major `n × n`) of a device of this kind with coefficients `c`, computing shared
+    /// terms once for both. `T` holds one design per lane (`f64`: one design, with
+    /// `c = self.coefficients(at)`); only the kind of `self` is read, so one device dispatches
+    /// the lanes of several designs.
+    fn add_terms<T: Real>(
         &self,
+        c: &[T; COEFFICIENTS],
         at: &Attachment,
-        s: StateRef,
-        a_g_m_s2: f64,
-        r: Option<&mut [f64]>,
-        k: Option<(TangentWeights, &mut [f64])>,
-    );
+        s: StateRef<T>,
+        a_g_m_s2: T,
+        r: Option<&mut [T]>,
+        k: Option<(TangentWeights, &mut [T])>,
+    ) where
+        Self: Sized;
     /// Adds its part of the excitation influence `∂r/∂a_g` (kg, or kg·m for angles).
     fn add_influence(&self, at: &Attachment, q: &[f64], b: &mut [f64]);
     /// Its kinetic energy beyond the floor's, relative to the ground, J.

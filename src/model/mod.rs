@@ -5,6 +5,7 @@ mod building;
 pub mod device;
 pub mod devices;
 mod linear;
+pub mod packed;
 mod structure;
 
 pub use building::{column_storey_stiffness, Building, Modes};
@@ -14,6 +15,7 @@ pub use devices::liquid_column::LiquidColumn;
 pub use devices::pendulum::{Pendulum, MAX_PENDULUM_LENGTH_M};
 pub use devices::spring_mass::SpringMass;
 pub use linear::LinearSystem;
+pub use packed::{Packed, MAX_PACKED_DOFS};
 pub use structure::Structure;
 
 use nalgebra::DMatrix;
@@ -33,15 +35,24 @@ pub const STANDARD_GRAVITY_M_S2: f64 = 9.81;
 
 /// A kinematic state: generalised displacements `q`, velocities `v`, accelerations `a`
 /// (m, m/s, m/s² for translations; rad, rad/s, rad/s² for pendulum angles).
-#[derive(Debug, Clone, Copy)]
-pub struct StateRef<'a> {
+/// `T` holds one design (`f64`) or one per lane ([`crate::lanes`]).
+#[derive(Debug)]
+pub struct StateRef<'a, T = f64> {
     /// Displacements.
-    pub q: &'a [f64],
+    pub q: &'a [T],
     /// Velocities.
-    pub v: &'a [f64],
+    pub v: &'a [T],
     /// Accelerations.
-    pub a: &'a [f64],
+    pub a: &'a [T],
 }
+
+// By hand: derived impls would ask `T: Copy` of references that are always copyable.
+impl<T> Clone for StateRef<'_, T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<T> Copy for StateRef<'_, T> {}
 
 /// Weights of the consistent tangent `K_T = s ∂r/∂q + d ∂r/∂q̇ + m ∂r/∂q̈`.
 #[derive(Debug, Clone, Copy)]

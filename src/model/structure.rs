@@ -93,6 +93,21 @@ impl Structure {
         self.floor_masses_kg.len()
     }
 
+    /// Floor masses, kg, from the ground up.
+    pub fn floor_masses_kg(&self) -> &[f64] {
+        &self.floor_masses_kg
+    }
+
+    /// The building's stiffness matrix (floors × floors), N/m.
+    pub fn building_stiffness(&self) -> &DMatrix<f64> {
+        &self.stiffness
+    }
+
+    /// The building's damping matrix (floors × floors), N·s/m.
+    pub fn building_damping(&self) -> &DMatrix<f64> {
+        &self.damping
+    }
+
     /// The devices, in DOF order.
     pub fn absorbers(&self) -> &[Absorber] {
         &self.absorbers
@@ -166,7 +181,7 @@ impl Structure {
     ) {
         for (device, at) in self.devices() {
             let k = k.as_mut().map(|(w, k)| (*w, k.as_mut_slice()));
-            device.add_terms(at, s, a_g, r.as_deref_mut(), k);
+            device.add_terms(&device.coefficients(at), at, s, a_g, r.as_deref_mut(), k);
         }
     }
 }

@@ -9,6 +9,7 @@ pub mod exact;
 pub mod excitation;
 pub mod generalized_alpha;
 pub mod hht;
+pub mod lockstep;
 pub mod newmark;
 pub mod newton;
 pub mod rule;
@@ -24,21 +25,22 @@ pub use transient::DriverSettings;
 
 use crate::model::StateRef;
 
-/// Sees every committed step of an analysis (an OpenSees recorder).
-pub trait Recorder {
+/// Sees every committed step of an analysis (an OpenSees recorder); `T` holds one design
+/// (`f64`) or one per lane ([`crate::lanes`]).
+pub trait Recorder<T = f64> {
     /// Called once per committed step, including the initial state at `t_s = 0`.
-    fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef);
+    fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef<T>);
 }
 
-impl<A: Recorder, B: Recorder> Recorder for (A, B) {
-    fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef) {
+impl<T, A: Recorder<T>, B: Recorder<T>> Recorder<T> for (A, B) {
+    fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef<T>) {
         self.0.commit(t_s, a_g_m_s2, s);
         self.1.commit(t_s, a_g_m_s2, s);
     }
 }
 
-impl<R: Recorder + ?Sized> Recorder for &mut R {
-    fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef) {
+impl<T, R: Recorder<T> + ?Sized> Recorder<T> for &mut R {
+    fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef<T>) {
         (**self).commit(t_s, a_g_m_s2, s);
     }
 }

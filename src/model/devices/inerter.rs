@@ -5,9 +5,10 @@
 //! on floor j and the inerter's on floor i (docs/model.md §7).
 
 use super::spring_mass::SpringMass;
+use crate::lanes::Real;
 use crate::model::device::{
-    key_non_negative, non_negative, physical_key, Absorber, Attachment, Device, DeviceKind, DeviceSpec, Keys,
-    Parameter, StrokeMeasure, TuningTarget,
+    key_non_negative, non_negative, physical_key, Absorber, Attachment, Coefficients, Device, DeviceKind, DeviceSpec,
+    Keys, Parameter, StrokeMeasure, TuningTarget, COEFFICIENTS,
 };
 use crate::model::{Equations, StateRef, TangentWeights, Tuning};
 use crate::numbers::show;
@@ -100,7 +101,8 @@ impl Device for Inerter {
         StrokeMeasure { key: "max_inerter_stroke_m", angle: false, coordinate: "x_m" }
     }
 
-    fn stroke(&self, at: &Attachment, q: &[f64]) -> f64 {
+    #[inline(always)]
+    fn stroke<T: Real>(&self, at: &Attachment, q: &[T]) -> T {
         self.spring().stroke(at, q)
     }
 
@@ -112,18 +114,29 @@ impl Device for Inerter {
         true
     }
 
-    #[inline]
-    fn add_terms(
+    /// `[m, k, c, b, 0]`: the spring-mass's, then the inertance.
+    fn coefficients(&self, at: &Attachment) -> Coefficients {
+        let mut c = self.spring().coefficients(at);
+        c[3] = self.inertance_kg;
+        c
+    }
+
+    #[inline(always)]
+    fn add_terms<T: Real>(
         &self,
+        c: &[T; COEFFICIENTS],
         at: &Attachment,
-        s: StateRef,
-        a_g: f64,
-        mut r: Option<&mut [f64]>,
-        mut k: Option<(TangentWeights, &mut [f64])>,
+        s: StateRef<T>,
+        a_g: T,
+        mut r: Option<&mut [T]>,
+        mut k: Option<(TangentWeights, &mut [T])>,
     ) {
-        self.spring().add_terms(at, s, a_g, r.as_deref_mut(), k.as_mut().map(|(w, k)| (*w, &mut **k)));
-        let (d, b) = (at.own, self.inertance_kg);
-        let relative = s.a[d] - at.second.map_or(0.0, |i| s.a[i]);
+        self.spring().add_terms(c, at, s, a_g, r.as_deref_mut(), k.as_mut().map(|(w, k)| (*w, &mut **k)));
+        let (d, b) = (at.own, c[3]);
+        let relative = match at.second {
+            Some(i) => s.a[d] - s.a[i],
+            None => s.a[d] - T::splat(0.0),
+        };
         if let Some(r) = r {
             r[d] += b * relative;
             if let Some(i) = at.second {
@@ -131,7 +144,7 @@ impl Device for Inerter {
             }
         }
         if let Some((w, k)) = k {
-            let e = w.mass * b;
+            let e = T::splat(w.mass) * b;
             k[at.dd] += e;
             if let Some(i) = at.second {
                 k[at.at(d, i)] -= e;

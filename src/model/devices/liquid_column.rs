@@ -5,9 +5,10 @@
 //! `ρAL (ẍ_j + a_g) + ρAB ü` (docs/model.md §7). The linearised equations replace the head loss
 //! by the harmonic equivalent `c_eq = 4 ρ A ξ V / (3π)` at the stated liquid velocity amplitude V.
 
+use crate::lanes::Real;
 use crate::model::device::{
-    key_positive, non_negative, physical_key, positive, validate_common, within, Absorber, Attachment, Device,
-    DeviceKind, DeviceSpec, Keys, Parameter, StrokeMeasure, TuningTarget,
+    key_positive, non_negative, physical_key, positive, validate_common, within, Absorber, Attachment, Coefficients,
+    Device, DeviceKind, DeviceSpec, Keys, Parameter, StrokeMeasure, TuningTarget, COEFFICIENTS,
 };
 use crate::model::{Equations, StateRef, TangentWeights, Tuning};
 use crate::numbers::show;
@@ -136,7 +137,8 @@ impl Device for LiquidColumn {
         StrokeMeasure { key: "max_liquid_displacement_m", angle: false, coordinate: "u_m" }
     }
 
-    fn stroke(&self, at: &Attachment, q: &[f64]) -> f64 {
+    #[inline(always)]
+    fn stroke<T: Real>(&self, at: &Attachment, q: &[T]) -> T {
         q[at.own]
     }
 
@@ -176,29 +178,48 @@ impl Device for LiquidColumn {
         equations == Equations::Linear || self.head_loss == 0.0
     }
 
-    #[inline]
-    fn add_terms(
+    /// `[ρAL, ρAB, 2ρA g, ½ρAξ, c_eq]`.
+    fn coefficients(&self, at: &Attachment) -> Coefficients {
+        let rho_a = self.rho_a();
+        [
+            self.mass_kg(),
+            rho_a * self.horizontal_length_m,
+            2.0 * rho_a * at.gravity_m_s2,
+            0.5 * rho_a * self.head_loss,
+            self.equivalent_damping_ns_per_m(),
+        ]
+    }
+
+    #[inline(always)]
+    fn add_terms<T: Real>(
         &self,
+        c: &[T; COEFFICIENTS],
         at: &Attachment,
-        s: StateRef,
-        a_g: f64,
-        r: Option<&mut [f64]>,
-        k: Option<(TangentWeights, &mut [f64])>,
+        s: StateRef<T>,
+        a_g: T,
+        r: Option<&mut [T]>,
+        k: Option<(TangentWeights, &mut [T])>,
     ) {
+        let [ral, rab, restoring, head, linear] = *c;
         let (d, f) = (at.own, at.floor);
-        let (ral, rab, restoring) =
-            (self.mass_kg(), self.rho_a() * self.horizontal_length_m, 2.0 * self.rho_a() * at.gravity_m_s2);
-        let (c, dc) = self.damping(at, s.v[d]);
+        // The head loss ½ρAξ|u̇|u̇ and its derivative, or the equivalent linear damping.
+        let (damping, d_damping) = if at.nonlinear() {
+            let c = head * s.v[d].abs();
+            (c, T::splat(2.0) * c)
+        } else {
+            (linear, linear)
+        };
         let floor_abs = s.a[f] + a_g;
         if let Some(r) = r {
             r[f] += ral * floor_abs + rab * s.a[d];
-            r[d] = ral * s.a[d] + rab * floor_abs + c * s.v[d] + restoring * s.q[d];
+            r[d] = ral * s.a[d] + rab * floor_abs + damping * s.v[d] + restoring * s.q[d];
         }
         if let Some((w, k)) = k {
-            k[at.ff] += w.mass * ral;
-            k[at.fd] += w.mass * rab;
-            k[at.df] += w.mass * rab;
-            k[at.dd] += w.mass * ral + w.damping * dc + w.stiffness * restoring;
+            let wm = T::splat(w.mass);
+            k[at.ff] += wm * ral;
+            k[at.fd] += wm * rab;
+            k[at.df] += wm * rab;
+            k[at.dd] += wm * ral + T::splat(w.damping) * d_damping + T::splat(w.stiffness) * restoring;
         }
     }
 

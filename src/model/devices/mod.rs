@@ -8,8 +8,9 @@ pub mod pendulum;
 pub mod spring_mass;
 
 // The signature types of `Device`, for the delegations enum_dispatch writes.
-use super::device::{Attachment, Device, DeviceKind, Parameter, StrokeMeasure};
+use super::device::{Attachment, Coefficients, Device, DeviceKind, Parameter, StrokeMeasure, COEFFICIENTS};
 use super::{Energies, Equations, StateRef, TangentWeights};
+use crate::lanes::Real;
 use inerter::Inerter;
 use liquid_column::LiquidColumn;
 use pendulum::Pendulum;
@@ -28,6 +29,42 @@ pub enum AnyDevice {
     Inerter,
     /// `kind = "liquid-column"`.
     LiquidColumn,
+}
+
+/// `$body` with `$d` bound to the device of every variant: the match enum_dispatch writes.
+macro_rules! each_kind {
+    ($device:expr, $d:ident => $body:expr) => {
+        match $device {
+            AnyDevice::Pendulum($d) => $body,
+            AnyDevice::SpringMass($d) => $body,
+            AnyDevice::Inerter($d) => $body,
+            AnyDevice::LiquidColumn($d) => $body,
+        }
+    };
+}
+
+/// The hot-loop methods, always inlined into the fixed-size kernel ([`super::Packed`]) and its
+/// recorder, where the calls enum_dispatch writes stay calls.
+impl AnyDevice {
+    /// [`Device::add_terms`], inlined.
+    #[inline(always)]
+    pub fn add_terms_inlined<T: Real>(
+        &self,
+        c: &[T; COEFFICIENTS],
+        at: &Attachment,
+        s: StateRef<T>,
+        a_g_m_s2: T,
+        r: Option<&mut [T]>,
+        k: Option<(TangentWeights, &mut [T])>,
+    ) {
+        each_kind!(self, d => d.add_terms(c, at, s, a_g_m_s2, r, k))
+    }
+
+    /// [`Device::stroke`], inlined.
+    #[inline(always)]
+    pub fn stroke_inlined<T: Real>(&self, at: &Attachment, q: &[T]) -> T {
+        each_kind!(self, d => d.stroke(at, q))
+    }
 }
 
 /// Every kind, in the order the documentation lists them.

@@ -1,9 +1,10 @@
 //! The pendulum absorber (docs/model.md §2): a point mass on a rigid rod of length R pivoted on
 //! its floor, with a rotational damper at the pivot; its DOF is the angle θ (rad).
 
+use crate::lanes::Real;
 use crate::model::device::{
-    non_negative, physical_key, positive, validate_common, Absorber, Attachment, Device, DeviceKind, DeviceSpec, Keys,
-    Parameter, StrokeMeasure, TuningTarget,
+    non_negative, physical_key, positive, validate_common, Absorber, Attachment, Coefficients, Device, DeviceKind,
+    DeviceSpec, Keys, Parameter, StrokeMeasure, TuningTarget, COEFFICIENTS,
 };
 use crate::model::{Equations, StateRef, TangentWeights, Tuning};
 use crate::numbers::show;
@@ -90,7 +91,8 @@ impl Device for Pendulum {
         StrokeMeasure { key: "max_pendulum_angle_deg", angle: true, coordinate: "theta_rad" }
     }
 
-    fn stroke(&self, at: &Attachment, q: &[f64]) -> f64 {
+    #[inline(always)]
+    fn stroke<T: Real>(&self, at: &Attachment, q: &[T]) -> T {
         q[at.own]
     }
 
@@ -113,37 +115,50 @@ impl Device for Pendulum {
         equations == Equations::Linear
     }
 
-    #[inline]
-    fn add_terms(
+    /// `[m, m R, m R², m g R, c_d]`.
+    fn coefficients(&self, at: &Attachment) -> Coefficients {
+        let (m, l) = (self.mass_kg, self.length_m);
+        [m, m * l, m * l * l, m * at.gravity_m_s2 * l, self.damping_nms]
+    }
+
+    #[inline(always)]
+    fn add_terms<T: Real>(
         &self,
+        c: &[T; COEFFICIENTS],
         at: &Attachment,
-        s: StateRef,
-        a_g: f64,
-        r: Option<&mut [f64]>,
-        k: Option<(TangentWeights, &mut [f64])>,
+        s: StateRef<T>,
+        a_g: T,
+        r: Option<&mut [T]>,
+        k: Option<(TangentWeights, &mut [T])>,
     ) {
-        let (d, f, m, l) = (at.own, at.floor, self.mass_kg, self.length_m);
-        let (ml, mll, mgl, c) = (m * l, m * l * l, m * at.gravity_m_s2 * l, self.damping_nms);
+        let [m, ml, mll, mgl, damping] = *c;
+        let (d, f) = (at.own, at.floor);
         let nl = at.nonlinear();
         let (th, om, al) = (s.q[d], s.v[d], s.a[d]);
-        let (co, si) = Self::trig(at, th);
+        let (co, si) = if nl {
+            let (si, co) = th.sin_cos();
+            (co, si)
+        } else {
+            (T::splat(1.0), th)
+        };
         let floor_abs = s.a[f] + a_g;
         if let Some(r) = r {
-            let centripetal = if nl { si * om * om } else { 0.0 };
+            let centripetal = if nl { si * om * om } else { T::splat(0.0) };
             r[f] += m * floor_abs + ml * (co * al - centripetal);
-            r[d] = ml * co * floor_abs + mll * al + c * om + mgl * si;
+            r[d] = ml * co * floor_abs + mll * al + damping * om + mgl * si;
         }
         if let Some((w, k)) = k {
+            let (ws, wd, wm) = (T::splat(w.stiffness), T::splat(w.damping), T::splat(w.mass));
             // d/dθ of the floor row and of the restoring/coupling terms of the θ row.
             let (dfloor_dth, dth_dth, dfloor_dom) = if nl {
-                (-ml * (si * al + co * om * om), -ml * si * floor_abs + mgl * co, -2.0 * ml * si * om)
+                (-ml * (si * al + co * om * om), -ml * si * floor_abs + mgl * co, T::splat(-2.0) * ml * si * om)
             } else {
-                (0.0, mgl, 0.0)
+                (T::splat(0.0), mgl, T::splat(0.0))
             };
-            k[at.ff] += w.mass * m;
-            k[at.fd] += w.mass * ml * co + w.stiffness * dfloor_dth + w.damping * dfloor_dom;
-            k[at.df] += w.mass * ml * co;
-            k[at.dd] += w.mass * mll + w.damping * c + w.stiffness * dth_dth;
+            k[at.ff] += wm * m;
+            k[at.fd] += wm * ml * co + ws * dfloor_dth + wd * dfloor_dom;
+            k[at.df] += wm * ml * co;
+            k[at.dd] += wm * mll + wd * damping + ws * dth_dth;
         }
     }
 

@@ -1,9 +1,10 @@
 //! The spring-mass absorber (a classical tuned mass): a mass joined to its floor by a spring
 //! and a dashpot; its DOF is the mass's displacement relative to the ground (m).
 
+use crate::lanes::Real;
 use crate::model::device::{
-    non_negative, physical_key, positive, validate_common, Absorber, Attachment, Device, DeviceKind, DeviceSpec, Keys,
-    Parameter, StrokeMeasure, TuningTarget,
+    non_negative, physical_key, positive, validate_common, Absorber, Attachment, Coefficients, Device, DeviceKind,
+    DeviceSpec, Keys, Parameter, StrokeMeasure, TuningTarget, COEFFICIENTS,
 };
 use crate::model::{Equations, StateRef, TangentWeights, Tuning};
 
@@ -56,7 +57,8 @@ impl Device for SpringMass {
         StrokeMeasure { key: "max_spring_mass_stroke_m", angle: false, coordinate: "x_m" }
     }
 
-    fn stroke(&self, at: &Attachment, q: &[f64]) -> f64 {
+    #[inline(always)]
+    fn stroke<T: Real>(&self, at: &Attachment, q: &[T]) -> T {
         q[at.own] - q[at.floor]
     }
 
@@ -68,29 +70,35 @@ impl Device for SpringMass {
         true
     }
 
+    /// `[m, k, c, 0, 0]`.
+    fn coefficients(&self, _at: &Attachment) -> Coefficients {
+        [self.mass_kg, self.stiffness_n_per_m, self.damping_ns_per_m, 0.0, 0.0]
+    }
+
     // Always inlined: the registry's dispatch and the inerter both call it in the hot loop.
     #[inline(always)]
-    fn add_terms(
+    fn add_terms<T: Real>(
         &self,
+        c: &[T; COEFFICIENTS],
         at: &Attachment,
-        s: StateRef,
-        a_g: f64,
-        r: Option<&mut [f64]>,
-        k: Option<(TangentWeights, &mut [f64])>,
+        s: StateRef<T>,
+        a_g: T,
+        r: Option<&mut [T]>,
+        k: Option<(TangentWeights, &mut [T])>,
     ) {
-        let (d, f, m) = (at.own, at.floor, self.mass_kg);
-        let (ks, c) = (self.stiffness_n_per_m, self.damping_ns_per_m);
+        let [m, ks, damping, _, _] = *c;
+        let (d, f) = (at.own, at.floor);
         if let Some(r) = r {
-            let spring = ks * (s.q[d] - s.q[f]) + c * (s.v[d] - s.v[f]);
+            let spring = ks * (s.q[d] - s.q[f]) + damping * (s.v[d] - s.v[f]);
             r[f] -= spring;
             r[d] = m * (s.a[d] + a_g) + spring;
         }
         if let Some((w, k)) = k {
-            let e = w.stiffness * ks + w.damping * c;
+            let e = T::splat(w.stiffness) * ks + T::splat(w.damping) * damping;
             k[at.ff] += e;
             k[at.fd] -= e;
             k[at.df] -= e;
-            k[at.dd] += e + w.mass * m;
+            k[at.dd] += e + T::splat(w.mass) * m;
         }
     }
 

@@ -1,0 +1,169 @@
+//! A [`Structure`]'s equations with its DOF count `N` fixed at compile time and no allocation:
+//! the form the fixed-size integrator ([`crate::solver::lockstep`]) steps, for one design
+//! (`T = f64`) or for several designs of the same layout stepped in lockstep, one per lane of
+//! `T` ([`crate::lanes`]). Every device adds its terms through [`Device::add_terms`], the same
+//! code the general model uses.
+
+use super::device::COEFFICIENTS;
+use super::devices::AnyDevice;
+use super::{Attachment, Device, Model, StateRef, Structure, TangentWeights};
+use crate::lanes::Real;
+
+/// Largest DOF count the fixed-size path is compiled for; larger models take the general one.
+pub const MAX_PACKED_DOFS: usize = 6;
+
+/// One device of the packed model: its kind (lane 0's device dispatches every lane), where it
+/// sits, and every lane's coefficients.
+#[derive(Debug, Clone)]
+struct PackedDevice<T> {
+    kind: AnyDevice,
+    at: Attachment,
+    coefficients: [T; COEFFICIENTS],
+}
+
+/// Building plus devices of `T::LANES` designs with the same layout, `N` DOFs.
+#[derive(Debug, Clone)]
+pub struct Packed<T: Real, const N: usize> {
+    floors: usize,
+    floor_masses_kg: [T; N],
+    /// Building stiffness, N/m, and damping, N·s/m, row `i` of the floors (symmetric).
+    stiffness: [[T; N]; N],
+    damping: [[T; N]; N],
+    devices: Vec<PackedDevice<T>>,
+    linear: bool,
+}
+
+/// True when `a` and `b` have the same DOFs, device kinds, attachments and equations: what
+/// lets them share lanes.
+fn same_layout(a: &Structure, b: &Structure) -> bool {
+    a.floor_count() == b.floor_count()
+        && a.equations() == b.equations()
+        && a.absorbers().len() == b.absorbers().len()
+        && a.absorbers().iter().zip(b.absorbers()).all(|(x, y)| x.kind() == y.kind())
+        && a.attachments().iter().zip(b.attachments()).all(|(x, y)| {
+            (x.own, x.floor, x.second, x.gravity_m_s2.to_bits()) == (y.own, y.floor, y.second, y.gravity_m_s2.to_bits())
+        })
+}
+
+impl<T: Real, const N: usize> Packed<T, N> {
+    /// Packs `designs`, one per lane (at most `T::LANES`; lanes beyond them repeat the first).
+    /// None unless every design has `N` DOFs and the layout of the first.
+    pub fn new(designs: &[&Structure]) -> Option<Self> {
+        let first = *designs.first()?;
+        if designs.len() > T::LANES
+            || first.dof_count() != N
+            || !designs.iter().all(|d| d.dof_count() == N && same_layout(first, d))
+        {
+            return None;
+        }
+        let design = |l: usize| designs.get(l).copied().unwrap_or(first);
+        let nf = first.floor_count();
+        let mut floor_masses_kg = [T::splat(0.0); N];
+        let (mut stiffness, mut damping) = ([[T::splat(0.0); N]; N], [[T::splat(0.0); N]; N]);
+        for i in 0..nf {
+            floor_masses_kg[i] = T::from_fn(|l| design(l).floor_masses_kg()[i]);
+            for j in 0..nf {
+                stiffness[i][j] = T::from_fn(|l| design(l).building_stiffness()[(i, j)]);
+                damping[i][j] = T::from_fn(|l| design(l).building_damping()[(i, j)]);
+            }
+        }
+        let devices = (0..first.absorbers().len())
+            .map(|d| {
+                let at = first.attachments()[d];
+                let c = |l: usize| design(l).absorbers()[d].device().coefficients(&design(l).attachments()[d]);
+                let lanes: Vec<_> = (0..T::LANES).map(c).collect();
+                PackedDevice {
+                    kind: *first.absorbers()[d].device(),
+                    at,
+                    coefficients: std::array::from_fn(|k| T::from_fn(|l| lanes[l][k])),
+                }
+            })
+            .collect();
+        Some(Self { floors: nf, floor_masses_kg, stiffness, damping, devices, linear: first.is_linear() })
+    }
+
+    /// True when every device's equations are linear: the tangent is then the same at every
+    /// state (for a given step).
+    pub fn is_linear(&self) -> bool {
+        self.linear
+    }
+
+    /// Floor rows of the residual, `M_s (ẍ + a_g) + C_s ẋ + K_s x` (N); device rows zeroed.
+    #[inline(always)]
+    fn floor_residual(&self, s: StateRef<T>, a_g: T, r: &mut [T; N]) {
+        for i in 0..N {
+            r[i] = T::splat(0.0);
+        }
+        for i in 0..self.floors {
+            let mut f = self.floor_masses_kg[i] * (s.a[i] + a_g);
+            for j in 0..self.floors {
+                f += self.stiffness[i][j] * s.q[j] + self.damping[i][j] * s.v[j];
+            }
+            r[i] = f;
+        }
+    }
+
+    /// The building's part of the weighted tangent, column-major (`k[j][i]` is entry (i, j));
+    /// device entries zeroed.
+    #[inline(always)]
+    fn floor_tangent(&self, w: TangentWeights, k: &mut [[T; N]; N]) {
+        let (ws, wd, wm) = (T::splat(w.stiffness), T::splat(w.damping), T::splat(w.mass));
+        *k = [[T::splat(0.0); N]; N];
+        for j in 0..self.floors {
+            for i in 0..self.floors {
+                k[j][i] = ws * self.stiffness[j][i] + wd * self.damping[j][i];
+            }
+            k[j][j] += wm * self.floor_masses_kg[j];
+        }
+    }
+
+    /// Writes the residual `r` (N, or N·m for angles) at state `s` under ground acceleration
+    /// `a_g` (m/s²), and the weighted tangent into `k` (column-major) when given.
+    #[inline(always)]
+    pub fn evaluate(&self, s: StateRef<T>, a_g: T, r: &mut [T; N], k: Option<(TangentWeights, &mut [[T; N]; N])>) {
+        self.floor_residual(s, a_g, r);
+        match k {
+            Some((w, k)) => {
+                self.floor_tangent(w, k);
+                let flat = k.as_flattened_mut();
+                for d in &self.devices {
+                    d.kind.add_terms_inlined(
+                        &d.coefficients,
+                        &d.at,
+                        s,
+                        a_g,
+                        Some(&mut r[..]),
+                        Some((w, &mut flat[..])),
+                    );
+                }
+            }
+            None => {
+                for d in &self.devices {
+                    d.kind.add_terms_inlined(&d.coefficients, &d.at, s, a_g, Some(&mut r[..]), None);
+                }
+            }
+        }
+    }
+}
+
+/// Work to do at a DOF count fixed at compile time ([`with_dofs`]).
+pub trait WithDofs {
+    /// What the work gives.
+    type Output;
+    /// Does the work with `N` DOFs.
+    fn call<const N: usize>(self) -> Self::Output;
+}
+
+/// Does `work` at `N = dofs` when the fixed-size path is compiled for that count (1 to
+/// [`MAX_PACKED_DOFS`]); None otherwise.
+pub fn with_dofs<W: WithDofs>(dofs: usize, work: W) -> Option<W::Output> {
+    Some(match dofs {
+        1 => work.call::<1>(),
+        2 => work.call::<2>(),
+        3 => work.call::<3>(),
+        4 => work.call::<4>(),
+        5 => work.call::<5>(),
+        6 => work.call::<6>(),
+        _ => return None,
+    })
+}

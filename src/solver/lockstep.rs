@@ -1,0 +1,471 @@
+//! Newmark-β on a [`Packed`] model: the transient driver's algorithm (constant-acceleration
+//! predictor, Newton with the default convergence test, step halving, a recorder per committed
+//! step) at a DOF count fixed at compile time, with no allocation in the step loop. `T = f64`
+//! steps one design; `T = F64x4` steps four designs in lockstep, one per lane, with every lane
+//! doing exactly the arithmetic of its design stepped alone: Newton iterates until every lane
+//! has converged, a converged lane is held fixed meanwhile, and a lane whose step fails (which
+//! alone would be halved) is stopped and reported, for the caller to run alone.
+//!
+//! The tangent is factorised without pivoting: the Newmark tangent is dominated by
+//! `M / (β h²)`, symmetric positive definite; a pivot below `1e-14` of the largest diagonal entry
+//! counts as singular (the general driver, which pivots, then decides). A linear model's tangent is
+//! the same at every state, so its factors are computed once per step size.
+
+use super::excitation::Excitation;
+use super::newmark::NewmarkSettings;
+use super::newton::NewtonFailure;
+use super::{IntegrationError, IntegrationStats, Recorder, DIVERGENCE_LIMIT};
+use crate::lanes::{Mask, Real};
+use crate::model::{Packed, StateRef, TangentWeights};
+
+/// Most lanes a [`Real`] may have here.
+const MAX_LANES: usize = 4;
+
+/// What a lockstep run gives: its counters, and per lane the error that stopped it (None: the
+/// lane ran to the end).
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// Counters over all lanes' steps (Newton iterations of the slowest lane per step).
+    pub stats: IntegrationStats,
+    /// Per lane, why it stopped early.
+    pub failures: Vec<Option<IntegrationError>>,
+}
+
+/// The committed state at a step's start and the trial end velocities and accelerations.
+#[derive(Debug, Clone, Copy)]
+struct State<T, const N: usize> {
+    q0: [T; N],
+    v0: [T; N],
+    a0: [T; N],
+    v1: [T; N],
+    a1: [T; N],
+}
+
+/// LU factors of a tangent without pivoting: unit-lower multipliers and the upper triangle in
+/// one column-major array, and the inverse pivots.
+#[derive(Debug, Clone, Copy)]
+struct Factors<T, const N: usize> {
+    lu: [[T; N]; N],
+    inverse_pivots: [T; N],
+}
+
+impl<T: Real, const N: usize> Factors<T, N> {
+    /// Factorises `k` (column-major); the mask holds where a lane's tangent is singular.
+    #[inline(always)]
+    fn new(k: &[[T; N]; N]) -> (Self, T::Mask) {
+        let mut lu = *k;
+        // The scale of "singular": the largest diagonal entry (NaN makes every pivot fail).
+        let mut scale = T::splat(0.0);
+        for (i, column) in k.iter().enumerate() {
+            let d = column[i].abs();
+            scale = T::select(d.greater(scale), d, scale);
+        }
+        let tiny = T::splat(1e-14) * scale;
+        let mut singular = <T::Mask as Mask>::uniform(false);
+        let mut inverse_pivots = [T::splat(0.0); N];
+        for col in 0..N {
+            let p = lu[col][col];
+            // NaN compares false: a NaN pivot is singular too.
+            singular = singular | !p.abs().greater(tiny);
+            let inv = T::splat(1.0) / p;
+            inverse_pivots[col] = inv;
+            for row in col + 1..N {
+                let f = lu[col][row] * inv;
+                lu[col][row] = f;
+                for j in col + 1..N {
+                    let u = lu[j][col];
+                    lu[j][row] -= f * u;
+                }
+            }
+        }
+        (Self { lu, inverse_pivots }, singular)
+    }
+
+    /// Overwrites `b` with the solution of `K x = b`.
+    #[inline(always)]
+    fn solve(&self, b: &mut [T; N]) {
+        for row in 1..N {
+            for j in 0..row {
+                let x = b[j];
+                b[row] -= self.lu[j][row] * x;
+            }
+        }
+        for row in (0..N).rev() {
+            let mut s = b[row];
+            for j in row + 1..N {
+                s -= self.lu[j][row] * b[j];
+            }
+            b[row] = s * self.inverse_pivots[row];
+        }
+    }
+}
+
+/// ‖v‖∞ lanewise, and where every entry is finite (a NaN or infinity makes their sum so).
+#[inline(always)]
+fn norm<T: Real, const N: usize>(v: &[T; N]) -> (T, T::Mask) {
+    let (mut m, mut sum) = (T::splat(0.0), T::splat(0.0));
+    for &x in v {
+        let a = x.abs();
+        m = T::select(a.greater(m), a, m);
+        sum += x;
+    }
+    (m, sum.finite())
+}
+
+/// Newmark's constants for one step size, formed once per size.
+#[derive(Debug, Clone, Copy)]
+struct Constants<T> {
+    step_s: f64,
+    /// h, and ½ h² of the predictor.
+    h: T,
+    half_h2: T,
+    /// `1/(β h²)` and `1/(2β) − 1` of the accelerations, `1 − γ` and `γ` of the velocities.
+    c_q: T,
+    c_a: T,
+    g0: T,
+    g1: T,
+    /// `∂r/∂q + γ/(β h) ∂r/∂q̇ + 1/(β h²) ∂r/∂q̈`.
+    weights: TangentWeights,
+}
+
+impl<T: Real> Constants<T> {
+    fn new(h: f64, s: &NewmarkSettings) -> Self {
+        let (b, g) = (s.beta, s.gamma);
+        Self {
+            step_s: h,
+            h: T::splat(h),
+            half_h2: T::splat(0.5 * h * h),
+            c_q: T::splat(1.0 / (b * h * h)),
+            c_a: T::splat(0.5 / b - 1.0),
+            g0: T::splat(1.0 - g),
+            g1: T::splat(g),
+            weights: TangentWeights { stiffness: 1.0, damping: g / (b * h), mass: 1.0 / (b * h * h) },
+        }
+    }
+}
+
+/// Newmark-β over a packed model with the driver's settings.
+struct Stepper<'m, T: Real, const N: usize> {
+    model: &'m Packed<T, N>,
+    settings: &'m NewmarkSettings,
+    /// A linear model's factors and the step they belong to.
+    cached: Option<(u64, Factors<T, N>)>,
+    /// The constants of the last step size.
+    constants: Constants<T>,
+    /// Per lane, why its last Newton solve failed (written when one fails).
+    why: [Option<NewtonFailure>; MAX_LANES],
+}
+
+/// Marks the lanes of `mask` not yet `done` as failed for `why` (into `record`), and done.
+#[inline(always)]
+fn fail<M: Mask>(mask: M, failed: &mut M, done: &mut M, record: &mut [Option<NewtonFailure>], why: NewtonFailure) {
+    let new = mask & !*done;
+    if new.some() {
+        for (l, f) in record.iter_mut().enumerate() {
+            if new.holds(l) {
+                *f = Some(why);
+            }
+        }
+        *failed = *failed | new;
+        *done = *done | new;
+    }
+}
+
+impl<T: Real, const N: usize> Stepper<'_, T, N> {
+    /// Newmark's `a1`, `v1` for trial end displacements `q1` over a step of `h` s.
+    #[inline(always)]
+    fn kinematics(c: &Constants<T>, q1: &[T; N], st: &mut State<T, N>) {
+        for i in 0..N {
+            st.a1[i] = (q1[i] - st.q0[i] - c.h * st.v0[i]) * c.c_q - c.c_a * st.a0[i];
+            st.v1[i] = st.v0[i] + c.h * (c.g0 * st.a0[i] + c.g1 * st.a1[i]);
+        }
+    }
+
+    /// The residual at trial `q1` (kinematics first) and, when `k` is given and the model is
+    /// nonlinear, the tangent.
+    #[inline(always)]
+    fn evaluate(
+        &self,
+        c: &Constants<T>,
+        q1: &[T; N],
+        a_g: T,
+        st: &mut State<T, N>,
+        r: &mut [T; N],
+        k: Option<&mut [[T; N]; N]>,
+    ) {
+        Self::kinematics(c, q1, st);
+        let s = StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] };
+        let tangent = k.filter(|_| !self.model.is_linear()).map(|k| (c.weights, k));
+        self.model.evaluate(s, a_g, r, tangent);
+    }
+
+    /// The factors of the tangent in `k` (a linear model's from the cache).
+    #[inline(always)]
+    fn factors(
+        &mut self,
+        c: &Constants<T>,
+        st: &State<T, N>,
+        q1: &[T; N],
+        a_g: T,
+        k: &mut [[T; N]; N],
+    ) -> (Factors<T, N>, T::Mask) {
+        if !self.model.is_linear() {
+            return Factors::new(k);
+        }
+        if let Some((key, f)) = self.cached {
+            if key == c.step_s.to_bits() {
+                return (f, <T::Mask as Mask>::uniform(false));
+            }
+        }
+        let mut r = [T::splat(0.0); N];
+        let s = StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] };
+        self.model.evaluate(s, a_g, &mut r, Some((c.weights, k)));
+        let (f, singular) = Factors::new(k);
+        if !singular.some() {
+            self.cached = Some((c.step_s.to_bits(), f));
+        }
+        (f, singular)
+    }
+
+    /// Solves one step to the excitation `a_g1` at its end for the lanes in `active`, from the
+    /// prediction in `q1`; converged lanes are held fixed while others iterate. Returns the
+    /// lanes that failed (why in `self.why`) and the tangent solves of the slowest lane.
+    #[inline(always)]
+    fn newton(
+        &mut self,
+        c: &Constants<T>,
+        a_g1: T,
+        st: &mut State<T, N>,
+        q1: &mut [T; N],
+        active: T::Mask,
+    ) -> (T::Mask, usize) {
+        let newton = self.settings.newton;
+        let (mut r, mut k) = ([T::splat(0.0); N], [[T::splat(0.0); N]; N]);
+        let mut failed = <T::Mask as Mask>::uniform(false);
+        let mut why = [None; MAX_LANES];
+        let why = &mut why[..T::LANES];
+        self.evaluate(c, q1, a_g1, st, &mut r, Some(&mut k));
+        let (r0, finite) = norm(&r);
+        let mut done = !active;
+        fail(!finite, &mut failed, &mut done, why, NewtonFailure::NonFinite { iteration: 0 });
+        done = done | r0.equals(T::splat(0.0));
+        let (mut previous, mut increment) = (r0, T::splat(f64::INFINITY));
+        let (tolerance, floor) = (T::splat(newton.tolerance), T::splat(newton.displacement_floor));
+        let mut iterations = 0;
+        for iteration in 1..=newton.max_iterations {
+            if done.every() {
+                break;
+            }
+            iterations = iteration;
+            if iteration > 1 {
+                // The tangent at the current iterate (the residual it rewrites is the same).
+                self.evaluate(c, q1, a_g1, st, &mut r, Some(&mut k));
+            }
+            let (factors, singular) = self.factors(c, st, q1, a_g1, &mut k);
+            fail(singular, &mut failed, &mut done, why, NewtonFailure::Singular { iteration });
+            factors.solve(&mut r);
+            for i in 0..N {
+                q1[i] = T::select(done, q1[i], q1[i] - r[i]);
+            }
+            let (step, finite) = norm(&r);
+            increment = T::select(done, increment, step);
+            let (size, _) = norm(q1);
+            fail(!finite, &mut failed, &mut done, why, NewtonFailure::NonFinite { iteration });
+            self.evaluate(c, q1, a_g1, st, &mut r, None);
+            let (residual, finite) = norm(&r);
+            fail(!finite, &mut failed, &mut done, why, NewtonFailure::NonFinite { iteration });
+            let allowed = tolerance * T::select(size.greater(floor), size, floor);
+            let converged = step.at_most(allowed) | (step * (residual / previous)).at_most(allowed);
+            done = done | converged;
+            previous = residual;
+        }
+        if !done.every() {
+            for (l, w) in why.iter_mut().enumerate() {
+                if !done.holds(l) {
+                    *w = Some(NewtonFailure::NotConverged {
+                        iterations: newton.max_iterations,
+                        increment: increment.lane(l),
+                    });
+                }
+            }
+        }
+        failed = failed | !done;
+        if failed.some() {
+            self.why[..T::LANES].copy_from_slice(why);
+        }
+        (failed, iterations)
+    }
+}
+
+/// Steps `model` from rest through `excitation` with `substeps` analysis steps per interval by
+/// Newmark-β with `settings`, committing every step to `recorder`. With one lane a failed step
+/// is halved as the transient driver does; with several, a lane whose step fails stops (its
+/// error in [`Outcome::failures`]) and the others go on. Errs only when interrupted.
+pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
+    model: &Packed<T, N>,
+    settings: &NewmarkSettings,
+    excitation: &E,
+    substeps: usize,
+    recorder: &mut impl Recorder<T>,
+) -> Result<Outcome, IntegrationError> {
+    assert!(T::LANES <= MAX_LANES, "at most {MAX_LANES} lanes");
+    let h = excitation.interval_s() / substeps as f64;
+    let zero = [T::splat(0.0); N];
+    let mut st = State { q0: zero, v0: zero, a0: zero, v1: zero, a1: zero };
+    let mut failures: Vec<Option<IntegrationError>> = vec![None; T::LANES];
+    let a_g0 = excitation.at_step(0, substeps);
+    let singular = initial_accelerations(model, T::splat(a_g0), &mut st);
+    for (l, f) in failures.iter_mut().enumerate() {
+        if singular.holds(l) {
+            *f = Some(IntegrationError::SingularMass { time_s: 0.0 });
+        }
+    }
+    let mut stopped = singular;
+    recorder.commit(0.0, a_g0, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
+    let constants = Constants::new(h, settings);
+    let mut stepper = Stepper { model, settings, cached: None, constants, why: [None; MAX_LANES] };
+    let mut stats = IntegrationStats::default();
+    let mut previous = a_g0;
+    for k in 1..=excitation.intervals() * substeps {
+        if stopped.every() {
+            break;
+        }
+        let a_g1 = excitation.at_step(k, substeps);
+        let t0 = (k - 1) as f64 * h;
+        let run = Run { excitation, max_halvings: settings.max_halvings };
+        let failed =
+            run.advance(&mut stepper, &mut st, t0, h, (previous, a_g1), 0, !stopped, &mut stats, &mut failures);
+        let t1 = k as f64 * h;
+        let diverged = check_state(t1, &st, &mut failures, stopped | failed);
+        stopped = stopped | failed | diverged;
+        if k % crate::interrupt::CHECK_EVERY == 0 && crate::interrupt::requested() {
+            return Err(IntegrationError::Interrupted { time_s: t1 });
+        }
+        rest_stopped(stopped, &mut st);
+        recorder.commit(t1, a_g1, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
+        stats.steps += 1;
+        previous = a_g1;
+    }
+    Ok(Outcome { stats, failures })
+}
+
+/// Puts stopped lanes at rest, so that their numbers stay harmless while the others go on.
+#[inline(always)]
+fn rest_stopped<T: Real, const N: usize>(stopped: T::Mask, st: &mut State<T, N>) {
+    if stopped.some() {
+        let z = T::splat(0.0);
+        for i in 0..N {
+            st.q0[i] = T::select(stopped, z, st.q0[i]);
+            st.v0[i] = T::select(stopped, z, st.v0[i]);
+            st.a0[i] = T::select(stopped, z, st.a0[i]);
+        }
+    }
+}
+
+/// Marks lanes (not in `skip`) whose state is non-finite or past [`DIVERGENCE_LIMIT`] as
+/// diverged at `time_s`; returns them.
+#[inline(always)]
+fn check_state<T: Real, const N: usize>(
+    time_s: f64,
+    st: &State<T, N>,
+    failures: &mut [Option<IntegrationError>],
+    skip: T::Mask,
+) -> T::Mask {
+    let (limit, largest) = (T::splat(DIVERGENCE_LIMIT), T::splat(f64::MAX));
+    let mut bad = <T::Mask as Mask>::uniform(false);
+    for i in 0..N {
+        // NaN compares false: `!(|x| <= limit)` holds for NaN, infinite and too large alike.
+        bad = bad | !st.q0[i].abs().at_most(limit) | !st.v0[i].abs().at_most(largest);
+    }
+    bad = bad & !skip;
+    if bad.some() {
+        for (l, f) in failures.iter_mut().enumerate() {
+            if bad.holds(l) && f.is_none() {
+                let dof = (0..N)
+                    .find(|&i| {
+                        let (x, v) = (st.q0[i].lane(l), st.v0[i].lane(l));
+                        !x.is_finite() || !v.is_finite() || x.abs() > DIVERGENCE_LIMIT
+                    })
+                    .unwrap_or(0);
+                let x = st.q0[dof].lane(l);
+                *f = Some(IntegrationError::Diverged { time_s, dof, value: if x.is_finite() { x } else { f64::NAN } });
+            }
+        }
+    }
+    bad
+}
+
+/// Solves `M(q) q̈ = −r(q, q̇, 0, a_g)` at rest for the initial accelerations; the mask holds
+/// where the mass matrix is singular.
+fn initial_accelerations<T: Real, const N: usize>(model: &Packed<T, N>, a_g: T, st: &mut State<T, N>) -> T::Mask {
+    let (mut r, mut k) = ([T::splat(0.0); N], [[T::splat(0.0); N]; N]);
+    let s = StateRef { q: &st.q0[..], v: &st.v0[..], a: &st.a0[..] };
+    model.evaluate(s, a_g, &mut r, Some((TangentWeights::MASS, &mut k)));
+    let (factors, singular) = Factors::new(&k);
+    factors.solve(&mut r);
+    for i in 0..N {
+        st.a0[i] = -r[i];
+    }
+    singular
+}
+
+/// What a step needs besides the stepper: the excitation (for sub-steps) and the halving limit.
+struct Run<'e, E: ?Sized> {
+    excitation: &'e E,
+    max_halvings: u32,
+}
+
+impl<E: Excitation + ?Sized> Run<'_, E> {
+    /// Advances the lanes in `active` by `h` from `t0` under excitation `(a_g0, a_g1)` at the
+    /// step's ends; returns the lanes that failed, with their errors in `failures`. One lane
+    /// halves a failed step.
+    #[allow(clippy::too_many_arguments)]
+    fn advance<T: Real, const N: usize>(
+        &self,
+        stepper: &mut Stepper<'_, T, N>,
+        st: &mut State<T, N>,
+        t0: f64,
+        h: f64,
+        (a_g0, a_g1): (f64, f64),
+        depth: u32,
+        active: T::Mask,
+        stats: &mut IntegrationStats,
+        failures: &mut [Option<IntegrationError>],
+    ) -> T::Mask {
+        if stepper.constants.step_s != h {
+            stepper.constants = Constants::new(h, stepper.settings);
+        }
+        let c = stepper.constants;
+        let mut q1 = [T::splat(0.0); N];
+        for i in 0..N {
+            q1[i] = st.q0[i] + c.h * st.v0[i] + c.half_h2 * st.a0[i];
+        }
+        let (failed, iterations) = stepper.newton(&c, T::splat(a_g1), st, &mut q1, active);
+        stats.newton_iterations += iterations;
+        let failed = failed & active;
+        if failed.some() && T::LANES == 1 && depth < self.max_halvings {
+            if depth == 0 {
+                stats.retried_steps += 1;
+            }
+            let half = 0.5 * h;
+            let a_mid = self.excitation.at(t0 + half);
+            let first = self.advance(stepper, st, t0, half, (a_g0, a_mid), depth + 1, active, stats, failures);
+            if first.some() {
+                return first;
+            }
+            return self.advance(stepper, st, t0 + half, half, (a_mid, a_g1), depth + 1, active, stats, failures);
+        }
+        if failed.some() {
+            for (l, f) in failures.iter_mut().enumerate() {
+                if let (true, None, Some(failure)) = (failed.holds(l), &f, stepper.why[l]) {
+                    *f = Some(IntegrationError::Newton { time_s: t0 + h, failure, retries: depth });
+                }
+            }
+        }
+        // The lanes that converged commit; failed ones are stopped by the caller.
+        st.q0 = q1;
+        std::mem::swap(&mut st.v0, &mut st.v1);
+        std::mem::swap(&mut st.a0, &mut st.a1);
+        failed
+    }
+}

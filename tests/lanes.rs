@@ -1,0 +1,129 @@
+//! Designs stepped in lockstep lanes: every lane's peaks equal its design run alone (the path a
+//! single `seismic run` takes) bit for bit, nonlinear and linear, full and partial lane groups;
+//! a lane whose step fails stops without stopping the others and its design runs alone (with
+//! step halving); the J1 evaluator's batched samples equal its one-at-a-time samples; and the
+//! fixed-size path agrees with the general driver (a separate implementation) to rounding.
+
+#[path = "common/designs.rs"]
+mod designs;
+
+use std::path::Path;
+
+use designs::design;
+
+use seismic::app::{self, J1Evaluator};
+use seismic::metrics::{Layout, Peaks, ResponseRecorder};
+use seismic::model::{Absorber, Equations, Model, Structure};
+use seismic::record::GroundMotion;
+use seismic::scenario::{AnalysisSettings, Scenario};
+use seismic::solver::Newmark;
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::load(Path::new(&format!("scenarios/{name}.toml"))).unwrap()
+}
+
+fn structures(s: &Scenario, scales: &[f64], equations: Equations) -> Vec<Structure> {
+    scales.iter().map(|&k| Structure::new(&s.building, design(s, k), equations, 9.81).unwrap()).collect()
+}
+
+/// Peaks of `model` run alone, as `seismic run` steps it.
+fn alone(model: &Structure, ground: &GroundMotion, n: usize, a: &AnalysisSettings) -> Result<Peaks, String> {
+    let mut rec = ResponseRecorder::new(Layout::of(model, a.response_floor), model.dof_count(), None);
+    app::simulate(model, ground, n, a, &mut rec).map_err(|e| e.to_string())?;
+    Ok(rec.finish().0)
+}
+
+#[test]
+fn every_lane_equals_its_design_run_alone() {
+    for (name, equations) in
+        [("kobe", Equations::Nonlinear), ("elcentro", Equations::Nonlinear), ("kobe", Equations::Linear)]
+    {
+        let s = scenario(name);
+        let ground = app::load_records(&s).unwrap().remove(0);
+        let mut a = s.analysis.clone();
+        a.equations = equations;
+        // Four lanes, then three (the fourth lane idle).
+        for scales in [&[1.0, 1.1, 1.25, 1.5][..], &[0.8, 1.3, 2.0][..]] {
+            let models = structures(&s, scales, equations);
+            let n = app::substeps(&models[0], ground.dt_s(), None);
+            let refs: Vec<&Structure> = models.iter().collect();
+            let lanes = app::simulate_lanes(&refs, &ground, n, &a).unwrap().expect("the lane path applies");
+            assert_eq!(lanes.len(), scales.len());
+            for (model, lane) in models.iter().zip(&lanes) {
+                let single = alone(model, &ground, n, &a).unwrap();
+                assert_eq!(lane.as_ref(), Some(&single), "{name} {equations:?} {scales:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_lane_that_fails_stops_alone_and_its_design_runs_alone_with_halved_steps() {
+    // One Newton iteration against a 1e-12 tolerance under Kobe: the heavier designs' steps
+    // cannot all converge whole (alone they are halved), the lighter ones' can.
+    let s = scenario("kobe");
+    let ground = app::load_records(&s).unwrap().remove(0);
+    let mut a = s.analysis.clone();
+    a.newmark.newton.max_iterations = 1;
+    a.newmark.newton.tolerance = 1e-12;
+    let models = structures(&s, &[0.05, 0.3, 1.0, 3.0], Equations::Nonlinear);
+    let n = app::substeps(&models[0], ground.dt_s(), None);
+    let refs: Vec<&Structure> = models.iter().collect();
+    let lanes = app::simulate_lanes(&refs, &ground, n, &a).unwrap().unwrap();
+    let stopped = lanes.iter().filter(|l| l.is_none()).count();
+    println!("{stopped} of 4 lanes stopped");
+    assert!(stopped >= 1 && stopped < 4, "want a mix of stopped and finished lanes, got {stopped} stopped");
+    for (model, lane) in models.iter().zip(&lanes) {
+        let single = alone(model, &ground, n, &a);
+        match lane {
+            Some(peaks) => assert_eq!(Ok(peaks), single.as_ref()),
+            None => {
+                // Alone, the design halves its failed steps and finishes.
+                let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
+                let stats = app::simulate(model, &ground, n, &a, &mut rec).unwrap();
+                assert!(stats.retried_steps > 0, "{stats:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn batched_samples_equal_one_at_a_time_samples() {
+    let s = scenario("kobe");
+    let records = app::load_records(&s).unwrap();
+    let bare = Structure::bare(&s.building, 9.81).unwrap();
+    let designs: Vec<Vec<Absorber>> = [0.05, 0.3, 1.0, 1.2, 1.7, 3.0].iter().map(|&k| design(&s, k)).collect();
+    // The scenario's settings, then ones under which some lanes stop (as in the test above).
+    let mut failing = s.analysis.clone();
+    failing.newmark.newton.max_iterations = 1;
+    failing.newmark.newton.tolerance = 1e-12;
+    for a in [&s.analysis, &failing] {
+        let batched = J1Evaluator::new(&bare, &records, a, s.storey_height_m).evaluate_all(&designs, 0);
+        let single = J1Evaluator::new(&bare, &records, a, s.storey_height_m);
+        for (d, b) in designs.iter().zip(&batched) {
+            let one = single.evaluate(d, 0).unwrap();
+            assert_eq!(b.as_ref().unwrap(), &one);
+        }
+    }
+}
+
+#[test]
+fn the_fixed_size_path_agrees_with_the_general_driver() {
+    // Same equations and rule, separate code: dense pivoted elimination and Vec state against
+    // the fixed-size unpivoted one; they differ by rounding only.
+    let s = scenario("elcentro");
+    let ground = app::load_records(&s).unwrap().remove(0);
+    for equations in [Equations::Nonlinear, Equations::Linear] {
+        let model = &structures(&s, &[1.0], equations)[0];
+        let mut a = s.analysis.clone();
+        a.equations = equations;
+        let n = app::substeps(model, ground.dt_s(), None);
+        let fixed = alone(model, &ground, n, &a).unwrap();
+        let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
+        Newmark::new(a.newmark).integrate(model, &ground, n, &mut rec).unwrap();
+        let general = rec.finish().0;
+        for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
+            assert!((x / y - 1.0).abs() < 1e-9, "{equations:?}: {x} against {y}");
+        }
+    }
+}
