@@ -33,11 +33,13 @@ pub struct Packed<T: Real, const N: usize> {
     linear: bool,
 }
 
-/// True when `a` and `b` have the same DOFs, device kinds, attachments and equations: what
-/// lets them share lanes.
+/// True when `a` and `b` have the same DOFs, device kinds, attachments and equations, linear
+/// or not alike (a liquid column without head loss is linear under the nonlinear equations):
+/// what lets them share lanes.
 fn same_layout(a: &Structure, b: &Structure) -> bool {
     a.floor_count() == b.floor_count()
         && a.equations() == b.equations()
+        && a.is_linear() == b.is_linear()
         && a.absorbers().len() == b.absorbers().len()
         && a.absorbers().iter().zip(b.absorbers()).all(|(x, y)| x.kind() == y.kind())
         && a.attachments().iter().zip(b.attachments()).all(|(x, y)| {

@@ -3,7 +3,7 @@
 
 use nalgebra::DMatrix;
 
-use super::device::check_device;
+use super::device::{check_device, Coefficients};
 use super::devices::AnyDevice;
 use super::{Absorber, Attachment, Building, Device, Energies, Equations, Model, StateRef, TangentWeights};
 use crate::error::{Error, Result};
@@ -17,6 +17,8 @@ pub struct Structure {
     absorbers: Vec<Absorber>,
     /// Per device, where it sits (derived from `absorbers`; the hot loop's view).
     attachments: Vec<Attachment>,
+    /// Per device, its coefficients at its attachment (derived; formed once, not per step).
+    coefficients: Vec<Coefficients>,
     equations: Equations,
     gravity_m_s2: f64,
 }
@@ -45,6 +47,11 @@ fn attachments(absorbers: &[Absorber], floors: usize, equations: Equations, g: f
         .collect()
 }
 
+/// Each device's coefficients at its attachment.
+fn coefficients(absorbers: &[Absorber], attachments: &[Attachment]) -> Vec<Coefficients> {
+    absorbers.iter().zip(attachments).map(|(a, at)| a.device().coefficients(at)).collect()
+}
+
 /// Checks every device (its own checks, then the damping limit), naming the first bad one by
 /// its 1-based position.
 fn validate_all(absorbers: &[Absorber], floors: usize, gravity_m_s2: f64) -> Result<()> {
@@ -58,11 +65,13 @@ impl Structure {
     /// Assembles the model; checks every device against the building.
     pub fn new(building: &Building, absorbers: Vec<Absorber>, equations: Equations, gravity_m_s2: f64) -> Result<Self> {
         validate_all(&absorbers, building.storey_count(), gravity_m_s2)?;
+        let attachments = attachments(&absorbers, building.storey_count(), equations, gravity_m_s2);
         Ok(Self {
             floor_masses_kg: building.masses_kg().to_vec(),
             stiffness: building.stiffness_matrix(),
             damping: building.damping_matrix(),
-            attachments: attachments(&absorbers, building.storey_count(), equations, gravity_m_s2),
+            coefficients: coefficients(&absorbers, &attachments),
+            attachments,
             absorbers,
             equations,
             gravity_m_s2,
@@ -77,8 +86,10 @@ impl Structure {
     /// The same building with `absorbers` (replacing any it had) and device equations `equations`.
     pub fn with_absorbers(&self, absorbers: Vec<Absorber>, equations: Equations) -> Result<Self> {
         validate_all(&absorbers, self.floor_count(), self.gravity_m_s2)?;
+        let attachments = attachments(&absorbers, self.floor_count(), equations, self.gravity_m_s2);
         Ok(Self {
-            attachments: attachments(&absorbers, self.floor_count(), equations, self.gravity_m_s2),
+            coefficients: coefficients(&absorbers, &attachments),
+            attachments,
             absorbers,
             equations,
             floor_masses_kg: self.floor_masses_kg.clone(),
@@ -179,9 +190,9 @@ impl Structure {
         mut r: Option<&mut [f64]>,
         mut k: Option<(TangentWeights, &mut DMatrix<f64>)>,
     ) {
-        for (device, at) in self.devices() {
+        for ((device, at), c) in self.devices().zip(&self.coefficients) {
             let k = k.as_mut().map(|(w, k)| (*w, k.as_mut_slice()));
-            device.add_terms(&device.coefficients(at), at, s, a_g, r.as_deref_mut(), k);
+            device.add_terms_inlined(c, at, s, a_g, r.as_deref_mut(), k);
         }
     }
 }
