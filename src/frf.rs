@@ -244,55 +244,94 @@ impl FrequencyResponse {
         let step = (hi_hz - lo_hz) / grid as f64;
         let grid_hz: Vec<f64> = (0..=grid).map(|i| lo_hz + step * i as f64).collect();
         let values = self.amplitude_ratios(&grid_hz);
+        if let Some(i) = values.iter().position(|v| v.is_nan()) {
+            return Peak { frequency_hz: lo_hz + step * i as f64, amplitude: f64::NAN };
+        }
+        let maxima: Vec<usize> = (0..=grid)
+            .filter(|&i| {
+                let left = if i == 0 { f64::NEG_INFINITY } else { values[i - 1] };
+                let right = if i == grid { f64::NEG_INFINITY } else { values[i + 1] };
+                values[i] >= left && values[i] >= right
+            })
+            .collect();
+        let brackets: Vec<(f64, f64)> = maxima
+            .iter()
+            .map(|&i| ((lo_hz + step * (i as f64 - 1.0)).max(lo_hz), (lo_hz + step * (i as f64 + 1.0)).min(hi_hz)))
+            .collect();
+        let refined = self.golden_maxima(&brackets);
         let mut best = Peak { frequency_hz: lo_hz, amplitude: f64::NEG_INFINITY };
-        for i in 0..=grid {
-            let left = if i == 0 { f64::NEG_INFINITY } else { values[i - 1] };
-            let right = if i == grid { f64::NEG_INFINITY } else { values[i + 1] };
-            if values[i].is_nan() {
-                return Peak { frequency_hz: lo_hz + step * i as f64, amplitude: f64::NAN };
-            }
-            if values[i] >= left && values[i] >= right {
-                let a = (lo_hz + step * (i as f64 - 1.0)).max(lo_hz);
-                let b = (lo_hz + step * (i as f64 + 1.0)).min(hi_hz);
-                let p = self.golden_max(a, b);
-                let p = if p.amplitude >= values[i] {
-                    p
-                } else {
-                    Peak { frequency_hz: lo_hz + step * i as f64, amplitude: values[i] }
-                };
-                if p.amplitude > best.amplitude {
-                    best = p;
-                }
+        for (&i, p) in maxima.iter().zip(refined) {
+            let p = if p.amplitude >= values[i] {
+                p
+            } else {
+                Peak { frequency_hz: lo_hz + step * i as f64, amplitude: values[i] }
+            };
+            if p.amplitude > best.amplitude {
+                best = p;
             }
         }
         best
     }
 
-    /// Golden-section search for the maximum of the amplitude ratio on `[a, b]`.
-    fn golden_max(&mut self, mut a: f64, mut b: f64) -> Peak {
+    /// Golden-section searches for the maximum of the amplitude ratio on each `[a, b]` of
+    /// `brackets`, run side by side: each iteration evaluates every unfinished search's next
+    /// point in one batch of lanes, so each search takes the steps it would alone.
+    fn golden_maxima(&mut self, brackets: &[(f64, f64)]) -> Vec<Peak> {
         const R: f64 = 0.618_033_988_749_894_9;
-        let mut x1 = b - R * (b - a);
-        let mut x2 = a + R * (b - a);
-        let (mut f1, mut f2) = (self.amplitude_ratio(x1), self.amplitude_ratio(x2));
-        while b - a > 1e-7 * (1.0 + b.abs()) {
-            if f1 < f2 {
-                a = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = a + R * (b - a);
-                f2 = self.amplitude_ratio(x2);
-            } else {
-                b = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = b - R * (b - a);
-                f1 = self.amplitude_ratio(x1);
+        struct Search {
+            a: f64,
+            b: f64,
+            x1: f64,
+            x2: f64,
+            f1: f64,
+            f2: f64,
+        }
+        let mut searches: Vec<Search> = brackets
+            .iter()
+            .map(|&(a, b)| Search { a, b, x1: b - R * (b - a), x2: a + R * (b - a), f1: 0.0, f2: 0.0 })
+            .collect();
+        let starts: Vec<f64> = searches.iter().flat_map(|s| [s.x1, s.x2]).collect();
+        for (s, f) in searches.iter_mut().zip(self.amplitude_ratios(&starts).chunks(2)) {
+            (s.f1, s.f2) = (f[0], f[1]);
+        }
+        loop {
+            // (search, upper point?) of every search still narrowing, and where it evaluates next.
+            let mut next: Vec<(usize, bool, f64)> = Vec::new();
+            for (k, s) in searches.iter_mut().enumerate() {
+                if s.b - s.a <= 1e-7 * (1.0 + s.b.abs()) {
+                    continue;
+                }
+                if s.f1 < s.f2 {
+                    (s.a, s.x1, s.f1) = (s.x1, s.x2, s.f2);
+                    s.x2 = s.a + R * (s.b - s.a);
+                    next.push((k, true, s.x2));
+                } else {
+                    (s.b, s.x2, s.f2) = (s.x2, s.x1, s.f1);
+                    s.x1 = s.b - R * (s.b - s.a);
+                    next.push((k, false, s.x1));
+                }
+            }
+            if next.is_empty() {
+                break;
+            }
+            let xs: Vec<f64> = next.iter().map(|n| n.2).collect();
+            for (&(k, upper, _), f) in next.iter().zip(self.amplitude_ratios(&xs)) {
+                if upper {
+                    searches[k].f2 = f;
+                } else {
+                    searches[k].f1 = f;
+                }
             }
         }
-        if f1 > f2 {
-            Peak { frequency_hz: x1, amplitude: f1 }
-        } else {
-            Peak { frequency_hz: x2, amplitude: f2 }
-        }
+        searches
+            .iter()
+            .map(|s| {
+                if s.f1 > s.f2 {
+                    Peak { frequency_hz: s.x1, amplitude: s.f1 }
+                } else {
+                    Peak { frequency_hz: s.x2, amplitude: s.f2 }
+                }
+            })
+            .collect()
     }
 }
