@@ -1,5 +1,6 @@
 //! Cost of one evaluation of the paper's design cost (Eq. 16) and of one FRF point, and of a
-//! whole GA design, on the paper's case.
+//! whole GA design, on the paper's case. The README's figures: `RAYON_NUM_THREADS=2 cargo bench
+//! --bench design` (the GA scores its population in parallel).
 
 use std::path::Path;
 

@@ -2,7 +2,7 @@
 //! and of the bare building, reported as steps per second by criterion (elements = design
 //! steps): the general driver (`general`), the fixed-size path a single `seismic run` takes
 //! (`single`), and four designs stepped in lockstep lanes as a sweep steps them (`lanes`).
-//! One thread throughout (no rayon inside a run).
+//! One thread throughout (no rayon inside a run; `RAYON_NUM_THREADS` changes nothing).
 
 #[path = "../tests/common/designs.rs"]
 mod designs;

@@ -1,5 +1,7 @@
 //! Throughput of a sweep: the paper's full study (both lines of 31 points, fixed points + GA,
 //! El Centro + Kobe, default step control), and the same without the step error estimate.
+//! The README's figures: `RAYON_NUM_THREADS=2 cargo bench --bench sweep` (this machine's two
+//! cores; the points run in parallel).
 
 use std::path::Path;
 
