@@ -7,9 +7,10 @@
 //! alone would be halved) is stopped and reported, for the caller to run alone.
 //!
 //! The tangent is factorised without pivoting: the Newmark tangent is dominated by
-//! `M / (β h²)`, symmetric positive definite; a pivot below `1e-14` of the largest diagonal entry
-//! counts as singular (the general driver, which pivots, then decides). A linear model's tangent is
-//! the same at every state, so its factors are computed once per step size.
+//! `M / (β h²)`, symmetric positive definite; a pivot below `1e-14` of the largest diagonal
+//! entry counts as singular, which fails the Newton step like any other failure (halved when
+//! alone). A linear model's tangent is the same at every state, so its factors are computed
+//! once per step size.
 
 use super::excitation::Excitation;
 use super::newmark::NewmarkSettings;
