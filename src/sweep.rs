@@ -178,9 +178,10 @@ fn blank_row(scenario: &Scenario, point: &SweepPoint, method: TuningName, record
     }
 }
 
-/// The rows of several (point, design) jobs, in job, scale, record order: each job is designed,
-/// then the designs' time histories under each record run together (in lockstep lanes where
-/// their layouts allow, [`J1Evaluator::evaluate_all`]), each equal to its own single run.
+/// The rows of several (point, design) jobs, in job, scale, record order: the jobs are designed
+/// in parallel, then the designs' time histories under each record run together (in lockstep
+/// lanes where their layouts allow, [`J1Evaluator::evaluate_all`]; the records in parallel),
+/// each equal to its own single run.
 fn run_jobs(
     scenario: &Scenario,
     jobs: &[(&SweepPoint, usize)],
@@ -190,15 +191,17 @@ fn run_jobs(
 ) -> Vec<Vec<SweepRow>> {
     let method = |d: usize| scenario.sweep.designs[d];
     let designed: Vec<Result<Design>> =
-        jobs.iter().map(|&(p, d)| design_job(scenario, p, method(d), &evaluators[0].1)).collect();
+        jobs.par_iter().map(|&(p, d)| design_job(scenario, p, method(d), &evaluators[0].1)).collect();
     let ok: Vec<usize> = (0..jobs.len()).filter(|&j| designed[j].is_ok()).collect();
     let absorbers: Vec<Vec<Absorber>> = ok
         .iter()
         .map(|&j| designed[j].as_ref().map(|d| d.absorbers.iter().map(|x| x.absorber).collect()).unwrap_or_default())
         .collect();
     // samples[scale][record][k]: the k-th designed job's sample.
-    let samples: Vec<Vec<Vec<Result<Sample>>>> =
-        evaluators.iter().map(|(_, e)| (0..names.len()).map(|i| e.evaluate_all(&absorbers, i)).collect()).collect();
+    let samples: Vec<Vec<Vec<Result<Sample>>>> = evaluators
+        .iter()
+        .map(|(_, e)| (0..names.len()).into_par_iter().map(|i| e.evaluate_all(&absorbers, i)).collect())
+        .collect();
     let mut rows: Vec<Vec<SweepRow>> = Vec::with_capacity(jobs.len());
     for (j, &(point, d)) in jobs.iter().enumerate() {
         let mut job_rows = Vec::new();

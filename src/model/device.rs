@@ -132,8 +132,8 @@ pub trait Device: Debug + Send + Sync {
     /// Adds the residual rows into `r` and the weighted tangent entries into `k` (flat,
     /// column-major `n × n`) of a device of this kind with coefficients `c`, computing shared
     /// terms once for both. `T` holds one design per lane (`f64`: one design, with
-    /// `c = self.coefficients(at)`); only the kind of `self` is read, so one device dispatches
-    /// the lanes of several designs.
+    /// `c = self.coefficients(at)`); only the kind of `self` is read — never its fields, which
+    /// are lane 0's — so one device dispatches the lanes of several designs.
     fn add_terms<T: Real>(
         &self,
         c: &[T; COEFFICIENTS],

@@ -26,7 +26,8 @@ const MAX_LANES: usize = 4;
 /// lane ran to the end).
 #[derive(Debug, Clone)]
 pub struct Outcome {
-    /// Counters over all lanes' steps (Newton iterations of the slowest lane per step).
+    /// Counters over all lanes' steps (Newton iterations of the slowest lane of each step
+    /// every lane solved).
     pub stats: IntegrationStats,
     /// Per lane, why it stopped early.
     pub failures: Vec<Option<IntegrationError>>,
@@ -442,8 +443,11 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
             q1[i] = st.q0[i] + c.h * st.v0[i] + c.half_h2 * st.a0[i];
         }
         let (failed, iterations) = stepper.newton(&c, T::splat(a_g1), st, &mut q1, active);
-        stats.newton_iterations += iterations;
         let failed = failed & active;
+        if !failed.some() {
+            // As the transient driver counts: the solves of steps that converged.
+            stats.newton_iterations += iterations;
+        }
         if failed.some() && T::LANES == 1 && depth < self.max_halvings {
             if depth == 0 {
                 stats.retried_steps += 1;
