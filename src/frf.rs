@@ -112,10 +112,9 @@ impl<T: Real> Work<T> {
     }
 }
 
-/// A linear system ready for repeated frequency-response evaluations without allocation, one
-/// frequency at a time or four at once in lanes (the same arithmetic, lanewise).
+/// The condensed system's matrices: what one evaluation reads.
 #[derive(Debug, Clone)]
-pub struct FrequencyResponse {
+struct Matrices {
     /// K, M, C and b, column-major, for a cache-friendly assembly of `K − ω² M + i ω C`.
     stiffness: Vec<f64>,
     mass: Vec<f64>,
@@ -127,8 +126,20 @@ pub struct FrequencyResponse {
     response_dof: usize,
     /// Per condensed DOF, the retained DOFs it couples to.
     couplings: Vec<Vec<usize>>,
+}
+
+/// A linear system ready for repeated frequency-response evaluations without allocation, one
+/// frequency at a time or four at once in lanes (the same arithmetic, lanewise).
+#[derive(Debug, Clone)]
+pub struct FrequencyResponse {
+    matrices: Matrices,
     one: Work<f64>,
     four: Work<F64x4>,
+}
+
+/// True when DOFs `i` and `j` of `s` are coupled by its mass, damping or stiffness.
+fn coupled(s: &LinearSystem, i: usize, j: usize) -> bool {
+    [&s.mass, &s.damping, &s.stiffness].iter().any(|m| m[(i, j)] != 0.0)
 }
 
 /// The largest amplitude ratio in a band and where it is.
@@ -140,36 +151,7 @@ pub struct Peak {
     pub amplitude: f64,
 }
 
-impl FrequencyResponse {
-    /// Response of DOF `response_dof` (0-based; a floor) of `system`.
-    pub fn new(system: LinearSystem, response_dof: usize) -> Self {
-        let n = system.mass.nrows();
-        let retained = Self::retained_count(&system).max(response_dof + 1).min(n);
-        let coupled =
-            |i: usize, j: usize| [&system.mass, &system.damping, &system.stiffness].iter().any(|m| m[(i, j)] != 0.0);
-        let couplings =
-            (retained..n).map(|a| (0..retained).filter(|&i| coupled(i, a) || coupled(a, i)).collect()).collect();
-        Self {
-            stiffness: system.stiffness.as_slice().to_vec(),
-            mass: system.mass.as_slice().to_vec(),
-            damping: system.damping.as_slice().to_vec(),
-            influence: system.influence.as_slice().to_vec(),
-            n,
-            retained,
-            response_dof,
-            couplings,
-            one: Work::new(retained),
-            four: Work::new(retained),
-        }
-    }
-
-    /// The smallest p such that the trailing block p..n of M, C and K is diagonal (p ≥ 1).
-    fn retained_count(s: &LinearSystem) -> usize {
-        let n = s.mass.nrows();
-        let coupled = |i: usize, j: usize| [&s.mass, &s.damping, &s.stiffness].iter().any(|m| m[(i, j)] != 0.0);
-        (1..=n).find(|&p| (p..n).all(|i| (p..n).all(|j| i == j || !coupled(i, j)))).unwrap_or(n)
-    }
-
+impl Matrices {
     /// Entry (i, j) of `K − ω² M + i ω C` at `ω` (`w2 = ω²`).
     #[inline(always)]
     fn dynamic_stiffness<T: Real>(&self, i: usize, j: usize, w: T, w2: T) -> Cx<T> {
@@ -206,6 +188,34 @@ impl FrequencyResponse {
         let amplitude = (x.re * x.re + x.im * x.im).to_sqrt();
         T::select(singular | !amplitude.finite(), T::splat(f64::NAN), amplitude)
     }
+}
+
+impl FrequencyResponse {
+    /// Response of DOF `response_dof` (0-based; a floor) of `system`.
+    pub fn new(system: LinearSystem, response_dof: usize) -> Self {
+        let n = system.mass.nrows();
+        let retained = Self::retained_count(&system).max(response_dof + 1).min(n);
+        let couplings = (retained..n)
+            .map(|a| (0..retained).filter(|&i| coupled(&system, i, a) || coupled(&system, a, i)).collect())
+            .collect();
+        let matrices = Matrices {
+            stiffness: system.stiffness.as_slice().to_vec(),
+            mass: system.mass.as_slice().to_vec(),
+            damping: system.damping.as_slice().to_vec(),
+            influence: system.influence.as_slice().to_vec(),
+            n,
+            retained,
+            response_dof,
+            couplings,
+        };
+        Self { matrices, one: Work::new(retained), four: Work::new(retained) }
+    }
+
+    /// The smallest p such that the trailing block p..n of M, C and K is diagonal (p ≥ 1).
+    fn retained_count(s: &LinearSystem) -> usize {
+        let n = s.mass.nrows();
+        (1..=n).find(|&p| (p..n).all(|i| (p..n).all(|j| i == j || !coupled(s, i, j)))).unwrap_or(n)
+    }
 
     /// `|X_abs / X_g|` at `frequency_hz` (Hz); NaN where the system is singular.
     pub fn amplitude_ratio(&mut self, frequency_hz: f64) -> f64 {
@@ -213,26 +223,20 @@ impl FrequencyResponse {
         if w == 0.0 {
             return 1.0;
         }
-        let mut work = std::mem::replace(&mut self.one, Work::new(0));
-        let amplitude = self.amplitude(w, &mut work);
-        self.one = work;
-        amplitude
+        self.matrices.amplitude(w, &mut self.one)
     }
 
     /// [`FrequencyResponse::amplitude_ratio`] at every frequency of `frequencies_hz`, four at a
     /// time in lanes (each value the same as alone).
     fn amplitude_ratios(&mut self, frequencies_hz: &[f64]) -> Vec<f64> {
-        let mut work = std::mem::replace(&mut self.four, Work::new(0));
         let mut out = Vec::with_capacity(frequencies_hz.len());
         for chunk in frequencies_hz.chunks(F64x4::LANES) {
             let w = F64x4::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
-            let a = self.amplitude(w, &mut work);
+            let a = self.matrices.amplitude(w, &mut self.four);
             out.extend(chunk.iter().enumerate().map(|(l, &f)| if f == 0.0 { 1.0 } else { a.lane(l) }));
         }
-        self.four = work;
         out
     }
-
     /// Amplitude ratios over `frequencies_hz`.
     pub fn curve(&mut self, frequencies_hz: &[f64]) -> Vec<f64> {
         self.amplitude_ratios(frequencies_hz)

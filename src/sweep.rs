@@ -192,29 +192,33 @@ fn run_jobs(
     let method = |d: usize| scenario.sweep.designs[d];
     let designed: Vec<Result<Design>> =
         jobs.par_iter().map(|&(p, d)| design_job(scenario, p, method(d), &evaluators[0].1)).collect();
-    let ok: Vec<usize> = (0..jobs.len()).filter(|&j| designed[j].is_ok()).collect();
-    let absorbers: Vec<Vec<Absorber>> = ok
+    let absorbers: Vec<Vec<Absorber>> = designed
         .iter()
-        .map(|&j| designed[j].as_ref().map(|d| d.absorbers.iter().map(|x| x.absorber).collect()).unwrap_or_default())
+        .filter_map(|d| d.as_ref().ok().map(|d| d.absorbers.iter().map(|x| x.absorber).collect()))
         .collect();
-    // samples[scale][record][k]: the k-th designed job's sample.
+
     let samples: Vec<Vec<Vec<Result<Sample>>>> = evaluators
         .iter()
         .map(|(_, e)| (0..names.len()).into_par_iter().map(|i| e.evaluate_all(&absorbers, i)).collect())
         .collect();
     let mut rows: Vec<Vec<SweepRow>> = Vec::with_capacity(jobs.len());
-    for (j, &(point, d)) in jobs.iter().enumerate() {
+    // The k-th designed job's samples are samples[scale][record][k].
+    let mut k = 0;
+    for (&(point, d), designed) in jobs.iter().zip(&designed) {
+        let designed = designed.as_ref().map(|design| {
+            k += 1;
+            (design, k - 1)
+        });
         let mut job_rows = Vec::new();
         for (s, (scale, _)) in evaluators.iter().enumerate() {
             for (i, name) in names.iter().enumerate() {
                 let mut r = blank_row(scenario, point, method(d), name, *scale);
                 r.source = sources[i].clone();
-                match &designed[j] {
+                match &designed {
                     Err(e) => r.status = e.to_string(),
-                    Ok(design) => {
+                    Ok((design, k)) => {
                         r.frf_cost = Some(design.cost);
-                        let k = ok.iter().position(|&x| x == j).expect("a designed job has samples");
-                        match &samples[s][i][k] {
+                        match &samples[s][i][*k] {
                             Ok(s) => {
                                 r.j1 = Some(s.j1);
                                 r.peak_response_m = Some(s.peak_m);

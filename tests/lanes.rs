@@ -127,3 +127,88 @@ fn the_fixed_size_path_agrees_with_the_general_driver() {
         }
     }
 }
+
+/// A liquid column on floor 2 of `s`'s building with head-loss coefficient `head_loss` (0 makes
+/// it linear under the nonlinear equations).
+fn liquid_column(s: &Scenario, head_loss: f64) -> Structure {
+    let column = seismic::model::LiquidColumn {
+        floor: 2,
+        length_m: 2.0,
+        horizontal_length_m: 1.5,
+        area_m2: 1e-4,
+        density_kg_m3: 1000.0,
+        head_loss,
+        linearisation_velocity_m_s: 0.1,
+    };
+    Structure::new(&s.building, vec![Absorber::new(column)], Equations::Nonlinear, 9.81).unwrap()
+}
+
+#[test]
+fn designs_unlike_in_linearity_do_not_share_lanes() {
+    // The linear design's factors are formed once a run; a nonlinear lane must not reuse them.
+    let s = scenario("kobe");
+    let ground = app::load_records(&s).unwrap().remove(0);
+    let (linear, nonlinear) = (liquid_column(&s, 0.0), liquid_column(&s, 20.0));
+    assert!(linear.is_linear() && !nonlinear.is_linear());
+    let n = app::substeps(&linear, ground.dt_s(), None);
+    let lanes = app::simulate_lanes(&[&linear, &nonlinear], &ground, n, &s.analysis).unwrap();
+    let records = vec![ground];
+    let bare = Structure::bare(&s.building, 9.81).unwrap();
+    let evaluator = J1Evaluator::new(&bare, &records, &s.analysis, s.storey_height_m);
+    let designs: Vec<Vec<Absorber>> = [&linear, &nonlinear].iter().map(|m| m.absorbers().to_vec()).collect();
+    for (d, b) in designs.iter().zip(evaluator.evaluate_all(&designs, 0)) {
+        assert_eq!(b.unwrap(), evaluator.evaluate(d, 0).unwrap());
+    }
+    assert!(lanes.is_none(), "the two designs were packed into lanes");
+}
+
+/// An excitation that counts the mid-step values asked for: one per halved step.
+struct Counting<'a> {
+    ground: &'a GroundMotion,
+    halvings: std::sync::atomic::AtomicUsize,
+}
+
+impl seismic::solver::Excitation for Counting<'_> {
+    fn interval_s(&self) -> f64 {
+        self.ground.interval_s()
+    }
+    fn intervals(&self) -> usize {
+        self.ground.intervals()
+    }
+    fn at_step(&self, k: usize, substeps: usize) -> f64 {
+        self.ground.at_step(k, substeps)
+    }
+    fn at(&self, t_s: f64) -> f64 {
+        self.halvings.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.ground.at(t_s)
+    }
+}
+
+#[test]
+fn newton_iterations_count_the_converged_solves_on_both_paths() {
+    // With one iteration allowed every converged solve takes exactly one, and each halving
+    // turns one solve into two: iterations = steps + halvings (steps at rest solve in none,
+    // hence the shifted record, which starts away from zero). Failed attempts do not count.
+    let s = scenario("kobe");
+    let ground = app::load_records(&s).unwrap().remove(0);
+    let shifted =
+        GroundMotion::new("shifted", ground.dt_s(), ground.samples_m_s2().iter().map(|a| a + 0.5).collect()).unwrap();
+    let mut settings = s.analysis.newmark;
+    settings.newton.max_iterations = 1;
+    settings.newton.tolerance = 1e-12;
+    let model = &structures(&s, &[1.0], Equations::Nonlinear)[0];
+    let n = app::substeps(model, ground.dt_s(), None);
+    let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
+    let counting = Counting { ground: &shifted, halvings: Default::default() };
+    let mut rec = ResponseRecorder::new(Layout::of(model, 2), 4, None);
+    let outcome = seismic::solver::lockstep::integrate(&packed, &settings, &counting, n, &mut rec).unwrap();
+    assert!(outcome.failures[0].is_none());
+    let fixed = (outcome.stats, counting.halvings.into_inner());
+    let counting = Counting { ground: &shifted, halvings: Default::default() };
+    let general = Newmark::new(settings).integrate(model, &counting, n, &mut rec).unwrap();
+    for (stats, halvings) in [fixed, (general, counting.halvings.into_inner())] {
+        println!("{stats:?}, {halvings} halvings");
+        assert!(stats.retried_steps > 0);
+        assert_eq!(stats.newton_iterations, stats.steps + halvings, "{stats:?}");
+    }
+}

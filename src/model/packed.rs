@@ -1,12 +1,12 @@
 //! A [`Structure`]'s equations with its DOF count `N` fixed at compile time and no allocation:
 //! the form the fixed-size integrator ([`crate::solver::lockstep`]) steps, for one design
 //! (`T = f64`) or for several designs of the same layout stepped in lockstep, one per lane of
-//! `T` ([`crate::lanes`]). Every device adds its terms through [`Device::add_terms`], the same
+//! `T` ([`crate::lanes`]). Every device adds its terms through [`Device::add_terms`](super::Device::add_terms), the same
 //! code the general model uses.
 
 use super::device::COEFFICIENTS;
 use super::devices::AnyDevice;
-use super::{Attachment, Device, Model, StateRef, Structure, TangentWeights};
+use super::{Attachment, Model, StateRef, Structure, TangentWeights};
 use crate::lanes::Real;
 
 /// Largest DOF count the fixed-size path is compiled for; larger models take the general one.
@@ -72,12 +72,10 @@ impl<T: Real, const N: usize> Packed<T, N> {
         let devices = (0..first.absorbers().len())
             .map(|d| {
                 let at = first.attachments()[d];
-                let c = |l: usize| design(l).absorbers()[d].device().coefficients(&design(l).attachments()[d]);
-                let lanes: Vec<_> = (0..T::LANES).map(c).collect();
                 PackedDevice {
                     kind: *first.absorbers()[d].device(),
                     at,
-                    coefficients: std::array::from_fn(|k| T::from_fn(|l| lanes[l][k])),
+                    coefficients: std::array::from_fn(|k| T::from_fn(|l| design(l).coefficients()[d][k])),
                 }
             })
             .collect();

@@ -119,6 +119,11 @@ impl Structure {
         &self.damping
     }
 
+    /// Each device's coefficients ([`Device::coefficients`]), in DOF order.
+    pub fn coefficients(&self) -> &[Coefficients] {
+        &self.coefficients
+    }
+
     /// The devices, in DOF order.
     pub fn absorbers(&self) -> &[Absorber] {
         &self.absorbers

@@ -13,9 +13,10 @@
 //! once per step size.
 
 use super::excitation::Excitation;
-use super::newmark::NewmarkSettings;
+use super::newmark::{Newmark, NewmarkSettings};
 use super::newton::NewtonFailure;
-use super::{IntegrationError, IntegrationStats, Recorder, DIVERGENCE_LIMIT};
+use super::rule::IntegrationRule;
+use super::{out_of_bounds, IntegrationError, IntegrationStats, Recorder, DIVERGENCE_LIMIT};
 use crate::lanes::{Mask, Real};
 use crate::model::{Packed, StateRef, TangentWeights};
 
@@ -126,7 +127,7 @@ struct Constants<T> {
     c_a: T,
     g0: T,
     g1: T,
-    /// `∂r/∂q + γ/(β h) ∂r/∂q̇ + 1/(β h²) ∂r/∂q̈`.
+    /// The consistent tangent's weights, Newmark's own.
     weights: TangentWeights,
 }
 
@@ -141,7 +142,7 @@ impl<T: Real> Constants<T> {
             c_a: T::splat(0.5 / b - 1.0),
             g0: T::splat(1.0 - g),
             g1: T::splat(g),
-            weights: TangentWeights { stiffness: 1.0, damping: g / (b * h), mass: 1.0 / (b * h * h) },
+            weights: Newmark::new(*s).weights(h),
         }
     }
 }
@@ -252,7 +253,6 @@ impl<T: Real, const N: usize> Stepper<'_, T, N> {
         fail(!finite, &mut failed, &mut done, why, NewtonFailure::NonFinite { iteration: 0 });
         done = done | r0.equals(T::splat(0.0));
         let (mut previous, mut increment) = (r0, T::splat(f64::INFINITY));
-        let (tolerance, floor) = (T::splat(newton.tolerance), T::splat(newton.displacement_floor));
         let mut iterations = 0;
         for iteration in 1..=newton.max_iterations {
             if done.every() {
@@ -276,9 +276,7 @@ impl<T: Real, const N: usize> Stepper<'_, T, N> {
             self.evaluate(c, q1, a_g1, st, &mut r, None);
             let (residual, finite) = norm(&r);
             fail(!finite, &mut failed, &mut done, why, NewtonFailure::NonFinite { iteration });
-            let allowed = tolerance * T::select(size.greater(floor), size, floor);
-            let converged = step.at_most(allowed) | (step * (residual / previous)).at_most(allowed);
-            done = done | converged;
+            done = done | newton.converged_lanes(step, size, residual, previous);
             previous = residual;
         }
         if !done.every() {
@@ -383,12 +381,7 @@ fn check_state<T: Real, const N: usize>(
     if bad.some() {
         for (l, f) in failures.iter_mut().enumerate() {
             if bad.holds(l) && f.is_none() {
-                let dof = (0..N)
-                    .find(|&i| {
-                        let (x, v) = (st.q0[i].lane(l), st.v0[i].lane(l));
-                        !x.is_finite() || !v.is_finite() || x.abs() > DIVERGENCE_LIMIT
-                    })
-                    .unwrap_or(0);
+                let dof = (0..N).find(|&i| out_of_bounds(st.q0[i].lane(l), st.v0[i].lane(l))).unwrap_or(0);
                 let x = st.q0[dof].lane(l);
                 *f = Some(IntegrationError::Diverged { time_s, dof, value: if x.is_finite() { x } else { f64::NAN } });
             }

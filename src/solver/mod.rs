@@ -104,11 +104,16 @@ impl std::fmt::Display for NewtonFailure {
 /// Largest |q| (m or rad) accepted before a response counts as diverged.
 pub const DIVERGENCE_LIMIT: f64 = 1e6;
 
+/// True when a displacement `x` (m or rad) with velocity `v` has left every physical bound:
+/// either is not finite, or |x| is past [`DIVERGENCE_LIMIT`].
+pub(crate) fn out_of_bounds(x: f64, v: f64) -> bool {
+    !x.is_finite() || !v.is_finite() || x.abs() > DIVERGENCE_LIMIT
+}
+
 /// Fails when the state is non-finite or past [`DIVERGENCE_LIMIT`].
 pub(crate) fn check_state(time_s: f64, q: &[f64], v: &[f64]) -> Result<(), IntegrationError> {
     for (dof, (&x, &xd)) in q.iter().zip(v).enumerate() {
-        let bad = !x.is_finite() || !xd.is_finite() || x.abs() > DIVERGENCE_LIMIT;
-        if bad {
+        if out_of_bounds(x, xd) {
             return Err(IntegrationError::Diverged { time_s, dof, value: if x.is_finite() { x } else { f64::NAN } });
         }
     }

@@ -3,6 +3,7 @@
 use nalgebra::DMatrix;
 
 use super::dense::solve_real_in_place;
+use crate::lanes::Real;
 
 /// A square nonlinear system with its Jacobian.
 pub trait NonlinearSystem {
@@ -46,8 +47,18 @@ pub trait ConvergenceTest {
 /// then needs a single solve.
 impl ConvergenceTest for NewtonSettings {
     fn converged(&self, increment: f64, size: f64, residual: f64, previous: f64) -> bool {
-        let allowed = self.tolerance * size.max(self.displacement_floor);
-        increment <= allowed || increment * (residual / previous) <= allowed
+        self.converged_lanes(increment, size, residual, previous)
+    }
+}
+
+impl NewtonSettings {
+    /// The default test lanewise, for designs stepped in lockstep (`T = f64`: one design).
+    #[inline(always)]
+    pub fn converged_lanes<T: Real>(&self, increment: T, size: T, residual: T, previous: T) -> T::Mask {
+        let floor = T::splat(self.displacement_floor);
+        // max(size, floor), the floor where size is NaN.
+        let allowed = T::splat(self.tolerance) * T::select(size.greater(floor), size, floor);
+        increment.at_most(allowed) | (increment * (residual / previous)).at_most(allowed)
     }
 }
 
