@@ -52,6 +52,7 @@ impl<T: Real> Cx<T> {
 /// Gaussian elimination with partial pivoting on the `p × p` system in `a` (row-major) and `b`,
 /// lanewise; overwrites `b` with the solution. The mask holds where a lane's matrix is singular
 /// to working precision (a pivot below `1e-14` of the largest entry).
+#[inline(always)]
 fn solve_pivoted<T: Real>(a: &mut [Cx<T>], b: &mut [Cx<T>], p: usize) -> T::Mask {
     let mut scale = T::splat(0.0);
     for v in a.iter() {
@@ -161,6 +162,7 @@ impl Matrices {
 
     /// `|X_abs / X_g|` at circular frequencies `w` (rad/s, not zero), lanewise; NaN where the
     /// system is singular.
+    #[inline(always)]
     fn amplitude<T: Real>(&self, w: T, work: &mut Work<T>) -> T {
         let (n, p) = (self.n, self.retained);
         let w2 = w * w;
@@ -188,6 +190,23 @@ impl Matrices {
         let amplitude = (x.re * x.re + x.im * x.im).to_sqrt();
         T::select(singular | !amplitude.finite(), T::splat(f64::NAN), amplitude)
     }
+}
+
+/// Appends the amplitude ratios at `frequencies_hz` to `out`, four at a time.
+#[inline(always)]
+fn ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+    for chunk in frequencies_hz.chunks(F64x4::LANES) {
+        let w = F64x4::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
+        let a = m.amplitude(w, work);
+        out.extend(chunk.iter().enumerate().map(|(l, &f)| if f == 0.0 { 1.0 } else { a.lane(l) }));
+    }
+}
+
+/// [`ratios`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn ratios_avx2(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+    ratios(m, work, frequencies_hz, out)
 }
 
 impl FrequencyResponse {
@@ -228,13 +247,16 @@ impl FrequencyResponse {
 
     /// [`FrequencyResponse::amplitude_ratio`] at every frequency of `frequencies_hz`, four at a
     /// time in lanes (each value the same as alone).
+    /// Where the CPU has AVX2 ([`crate::lanes::avx2`]), the loop's AVX2 copy runs: the same bits.
     fn amplitude_ratios(&mut self, frequencies_hz: &[f64]) -> Vec<f64> {
         let mut out = Vec::with_capacity(frequencies_hz.len());
-        for chunk in frequencies_hz.chunks(F64x4::LANES) {
-            let w = F64x4::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
-            let a = self.matrices.amplitude(w, &mut self.four);
-            out.extend(chunk.iter().enumerate().map(|(l, &f)| if f == 0.0 { 1.0 } else { a.lane(l) }));
+        #[cfg(target_arch = "x86_64")]
+        if crate::lanes::avx2() {
+            // SAFETY: the CPU has AVX2, just checked.
+            unsafe { ratios_avx2(&self.matrices, &mut self.four, frequencies_hz, &mut out) };
+            return out;
         }
+        ratios(&self.matrices, &mut self.four, frequencies_hz, &mut out);
         out
     }
     /// Amplitude ratios over `frequencies_hz`.

@@ -1,19 +1,28 @@
 //! Numbers that hold one design or several designs stepped in lockstep: [`Real`] is `f64` (one
-//! design) or [`F64x4`] (four designs, one per SIMD lane, from the `wide` crate). The model's
-//! equations and the fixed-size integrator are written once over `Real`, so a lane does exactly
-//! the arithmetic of the same design run alone: every operation here is lanewise, and `f64`'s
-//! [`Real::sin_cos`] is the vector one applied to a splat (libm's would differ in the last bit).
+//! design) or [`F64x4`] (four designs, one per SIMD lane). The model's equations and the
+//! fixed-size integrator are written once over `Real`, so a lane does exactly the arithmetic of
+//! the same design run alone: every operation here is lanewise IEEE arithmetic without fused
+//! multiply-adds, and [`Real::sin_cos`] is one routine for both (libm's would differ in the last
+//! bit).
+//!
+//! `F64x4` is a plain `[f64; 4]` whose operations the compiler turns into SIMD instructions:
+//! SSE2 pairs in the default x86-64 build, and 256-bit AVX instructions in the copies of the
+//! lane kernels compiled for AVX2 ([`avx2`] says whether this CPU runs them). It is written
+//! here rather than taken from a SIMD crate because such crates pick their instructions when
+//! the crate is compiled (SSE2 for a default build), not when the program runs; the same
+//! source compiled both ways gives the same bits (no FMA contraction either way).
 
+use std::cell::Cell;
 use std::fmt::Debug;
-use std::ops::{Add, AddAssign, BitAnd, BitOr, Div, Mul, MulAssign, Neg, Not, Sub, SubAssign};
-
-use wide::Select;
-
-/// Four `f64` lanes: four designs stepped at once.
-pub type F64x4 = wide::f64x4;
+use std::ops::{
+    Add, AddAssign, BitAnd, BitAndAssign, BitOr, BitOrAssign, BitXor, BitXorAssign, Div, DivAssign, Mul, MulAssign,
+    Neg, Not, Sub, SubAssign,
+};
 
 /// Per-lane truth values of a [`Real`].
-pub trait Mask: Copy + Debug + BitAnd<Output = Self> + BitOr<Output = Self> + Not<Output = Self> {
+pub trait Mask:
+    Copy + Debug + BitAnd<Output = Self> + BitOr<Output = Self> + BitXor<Output = Self> + Not<Output = Self>
+{
     /// The same value in every lane.
     fn uniform(b: bool) -> Self;
     /// True when every lane is true.
@@ -51,8 +60,6 @@ pub trait Real:
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
     /// Lane `l`.
     fn lane(self, l: usize) -> f64;
-    /// `(sin x, cos x)` lanewise (x in rad).
-    fn sin_cos(self) -> (Self, Self);
     /// `|x|` lanewise.
     fn abs(self) -> Self;
     /// `√x` lanewise (correctly rounded).
@@ -65,26 +72,101 @@ pub trait Real:
     fn equals(self, other: Self) -> Self::Mask;
     /// Neither infinite nor NaN, lanewise.
     fn finite(self) -> Self::Mask;
+    /// The sign bit is set (−0.0 too), lanewise.
+    fn sign_negative(self) -> Self::Mask;
+    /// Bit `bit` of the IEEE representation is set, lanewise.
+    fn bit_set(self, bit: u32) -> Self::Mask;
     /// `yes` where `mask` holds, else `no`, lanewise.
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
     /// The larger of the two lanewise, NaN where either is NaN (as the ∞-norm of a vector
     /// holding a NaN must be).
+    #[inline(always)]
     fn max_nan(self, other: Self) -> Self {
         // `other` where self ≤ other or other is NaN; `self` where self > other or self is NaN.
         Self::select(self.greater(other) | !(self.equals(self)), self, other)
     }
+    /// `(sin x, cos x)` lanewise (x in rad), within 2 ulp.
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        sin_cos(self)
+    }
+}
+
+/// `(sin x, cos x)`: Cephes' reduction to ±π/4 and polynomials, as in Agner Fog's vector class
+/// library, with the operations in the order of the `wide` crate's non-FMA `f64x4::sin_cos`
+/// (so the same bits, checked by a test, for |x| < 7e15 rad; beyond that no digit of the angle
+/// is left and this gives (±0, 1)).
+#[inline(always)]
+fn sin_cos<T: Real>(x: T) -> (T, T) {
+    let c = T::splat;
+    let xa = x.abs();
+    let t = xa * c(2.0 / std::f64::consts::PI);
+    // Rounding to the nearest integer, ties to even: below 2^52, `t + 2^52` has an ulp of 1, so
+    // the sum is rounded to an integer, whose lowest mantissa bits are the quadrant's.
+    let magic = c(4_503_599_627_370_496.0);
+    let shifted = t + magic;
+    let in_range = t.at_most(magic);
+    let y = T::select(in_range, shifted - magic, t);
+    let r = xa - y * c(7.853981554508209228515625E-1 * 2.0);
+    let r = r - y * c(7.94662735614792836714E-9 * 2.0);
+    let r = r - y * c(3.06161699786838294307E-17 * 2.0);
+    let r2 = r * r;
+    let s = polynomial_5(
+        r2,
+        [
+            -1.66666666666666307295E-1,
+            8.33333333332211858878E-3,
+            -1.98412698295895385996E-4,
+            2.75573136213857245213E-6,
+            -2.50507477628578072866E-8,
+            1.58962301576546568060E-10,
+        ],
+    );
+    let k = polynomial_5(
+        r2,
+        [
+            4.16666666666665929218E-2,
+            -1.38888888888730564116E-3,
+            2.48015872888517045348E-5,
+            -2.75573141792967388112E-7,
+            2.08757008419747316778E-9,
+            -1.13585365213876817300E-11,
+        ],
+    );
+    let s = T::select(in_range, r * r2 * s + r, c(0.0));
+    let k = T::select(in_range, r2 * r2 * k + (c(1.0) - r2 * c(0.5)), c(1.0));
+    let odd = shifted.bit_set(0) & in_range;
+    let upper = shifted.bit_set(1) & in_range;
+    let (sin, cos) = (T::select(odd, k, s), T::select(odd, s, k));
+    let sin = T::select(upper ^ x.sign_negative(), -sin, sin);
+    let cos = T::select(upper ^ odd, -cos, cos);
+    let finite = x.finite();
+    (T::select(finite, sin, c(f64::NAN)), T::select(finite, cos, c(f64::NAN)))
+}
+
+/// `p[0] + p[1] x + … + p[5] x⁵` in the `wide` crate's order of operations (Estrin's scheme).
+#[inline(always)]
+fn polynomial_5<T: Real>(x: T, p: [f64; 6]) -> T {
+    let c = T::splat;
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    (c(p[3]) * x + c(p[2])) * x2 + ((c(p[5]) * x + c(p[4])) * x4 + (c(p[1]) * x + c(p[0])))
 }
 
 impl Mask for bool {
+    #[inline(always)]
     fn uniform(b: bool) -> Self {
         b
     }
+    #[inline(always)]
     fn every(self) -> bool {
         self
     }
+    #[inline(always)]
     fn some(self) -> bool {
         self
     }
+    #[inline(always)]
     fn holds(self, _l: usize) -> bool {
         self
     }
@@ -104,11 +186,6 @@ impl Real for f64 {
     #[inline(always)]
     fn lane(self, _l: usize) -> f64 {
         self
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        let (s, c) = F64x4::splat(self).sin_cos();
-        (s.to_array()[0], c.to_array()[0])
     }
     #[inline(always)]
     fn abs(self) -> Self {
@@ -135,6 +212,14 @@ impl Real for f64 {
         self.is_finite()
     }
     #[inline(always)]
+    fn sign_negative(self) -> bool {
+        self.is_sign_negative()
+    }
+    #[inline(always)]
+    fn bit_set(self, bit: u32) -> bool {
+        (self.to_bits() >> bit) & 1 != 0
+    }
+    #[inline(always)]
     fn select(mask: bool, yes: Self, no: Self) -> Self {
         if mask {
             yes
@@ -144,71 +229,221 @@ impl Real for f64 {
     }
 }
 
-impl Mask for F64x4 {
-    fn uniform(b: bool) -> Self {
-        F64x4::splat(if b { f64::from_bits(u64::MAX) } else { 0.0 })
+/// `$lanes` `f64` lanes and their mask type, every operation written out lane by lane (the
+/// form the compiler reliably turns into SIMD instructions; loops over the lanes come out
+/// slower).
+macro_rules! lane_type {
+    ($(#[$doc:meta])* $t:ident, $m:ident, $lanes:literal, [$($i:literal)*]) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, Default, PartialEq)]
+        #[repr(C, align(32))]
+        pub struct $t(pub [f64; $lanes]);
+
+        #[doc = concat!("Per-lane truth values of an [`", stringify!($t), "`]: all bits set or none, as SIMD compares give them.")]
+        #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+        #[repr(C, align(32))]
+        pub struct $m([u64; $lanes]);
+
+        impl $t {
+            /// The lanes.
+            #[inline(always)]
+            pub fn new(lanes: [f64; $lanes]) -> Self {
+                Self(lanes)
+            }
+            /// The lanes as an array.
+            #[inline(always)]
+            pub fn to_array(self) -> [f64; $lanes] {
+                self.0
+            }
+            #[inline(always)]
+            fn map(self, f: impl Fn(f64) -> f64) -> Self {
+                Self([$(f(self.0[$i])),*])
+            }
+            #[inline(always)]
+            fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+                Self([$(f(self.0[$i], o.0[$i])),*])
+            }
+            #[inline(always)]
+            fn test(self, o: Self, f: impl Fn(f64, f64) -> bool) -> $m {
+                $m([$((f(self.0[$i], o.0[$i]) as u64).wrapping_neg()),*])
+            }
+            #[inline(always)]
+            fn bit_test(self, f: impl Fn(u64) -> u64) -> $m {
+                $m([$(f(self.0[$i].to_bits())),*])
+            }
+        }
+
+        impl $m {
+            #[inline(always)]
+            fn zip(self, o: Self, f: impl Fn(u64, u64) -> u64) -> Self {
+                Self([$(f(self.0[$i], o.0[$i])),*])
+            }
+            /// Lane `l`'s truth in bit `l`.
+            #[inline(always)]
+            fn bitmask(self) -> u32 {
+                0 $(| ((self.0[$i] >> 63) as u32) << $i)*
+            }
+        }
+
+        lanewise! { $t;
+            Add add AddAssign add_assign |a, b| a + b;
+            Sub sub SubAssign sub_assign |a, b| a - b;
+            Mul mul MulAssign mul_assign |a, b| a * b;
+            Div div DivAssign div_assign |a, b| a / b;
+        }
+
+        lanewise! { $m;
+            BitAnd bitand BitAndAssign bitand_assign |a, b| a & b;
+            BitOr bitor BitOrAssign bitor_assign |a, b| a | b;
+            BitXor bitxor BitXorAssign bitxor_assign |a, b| a ^ b;
+        }
+
+        impl Neg for $t {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                self.map(|a| -a)
+            }
+        }
+
+        impl Not for $m {
+            type Output = Self;
+            #[inline(always)]
+            fn not(self) -> Self {
+                Self([$(!self.0[$i]),*])
+            }
+        }
+
+        impl Mask for $m {
+            #[inline(always)]
+            fn uniform(b: bool) -> Self {
+                Self([(b as u64).wrapping_neg(); $lanes])
+            }
+            #[inline(always)]
+            fn every(self) -> bool {
+                self.bitmask() == (1 << $lanes) - 1
+            }
+            #[inline(always)]
+            fn some(self) -> bool {
+                self.bitmask() != 0
+            }
+            #[inline(always)]
+            fn holds(self, l: usize) -> bool {
+                self.bitmask() & (1 << l) != 0
+            }
+        }
+
+        impl Real for $t {
+            type Mask = $m;
+            const LANES: usize = $lanes;
+            #[inline(always)]
+            fn splat(x: f64) -> Self {
+                Self([x; $lanes])
+            }
+            #[inline(always)]
+            fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+                Self(std::array::from_fn(f))
+            }
+            #[inline(always)]
+            fn lane(self, l: usize) -> f64 {
+                self.0[l]
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                self.map(f64::abs)
+            }
+            #[inline(always)]
+            fn to_sqrt(self) -> Self {
+                self.map(f64::sqrt)
+            }
+            #[inline(always)]
+            fn greater(self, other: Self) -> $m {
+                self.test(other, |a, b| a > b)
+            }
+            #[inline(always)]
+            fn at_most(self, other: Self) -> $m {
+                self.test(other, |a, b| a <= b)
+            }
+            #[inline(always)]
+            fn equals(self, other: Self) -> $m {
+                self.test(other, |a, b| a == b)
+            }
+            #[inline(always)]
+            fn finite(self) -> $m {
+                // |x| < ∞ is false for NaN and ±∞.
+                self.abs().test(Self::splat(f64::INFINITY), |a, b| a < b)
+            }
+            #[inline(always)]
+            fn sign_negative(self) -> $m {
+                self.bit_test(|x| ((x as i64) >> 63) as u64)
+            }
+            #[inline(always)]
+            fn bit_set(self, bit: u32) -> $m {
+                self.bit_test(|x| ((x >> bit) & 1).wrapping_neg())
+            }
+            #[inline(always)]
+            fn select(mask: $m, yes: Self, no: Self) -> Self {
+                let pick = |m: u64, y: f64, n: f64| f64::from_bits((m & y.to_bits()) | (!m & n.to_bits()));
+                Self([$(pick(mask.0[$i], yes.0[$i], no.0[$i])),*])
+            }
+        }
+    };
+}
+
+/// Lanewise binary operators of `$t` from a closure over one lane.
+macro_rules! lanewise {
+    ($t:ident; $($op:ident $f:ident $assign:ident $fa:ident $body:expr;)*) => {$(
+        impl $op for $t {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                self.zip(o, $body)
+            }
+        }
+        impl $assign for $t {
+            #[inline(always)]
+            fn $fa(&mut self, o: Self) {
+                *self = self.zip(o, $body);
+            }
+        }
+    )*};
+}
+
+lane_type! {
+    /// Four `f64` lanes: four designs stepped at once, or four frequencies of a response curve.
+    F64x4, M64x4, 4, [0 1 2 3]
+}
+
+lane_type! {
+    /// Eight `f64` lanes: eight designs stepped at once (two AVX2 registers a number).
+    F64x8, M64x8, 8, [0 1 2 3 4 5 6 7]
+}
+
+thread_local! {
+    /// Set on a thread where the lane kernels must take their default-build copies.
+    static PORTABLE: Cell<bool> = const { Cell::new(false) };
+}
+
+/// True when the lane kernels' AVX2 copies run on this thread: the CPU has AVX2 (detected at
+/// run time) and [`portable`] is not in force.
+pub fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        !PORTABLE.get() && std::is_x86_feature_detected!("avx2")
     }
-    #[inline(always)]
-    fn every(self) -> bool {
-        self.to_bitmask() == 0b1111
-    }
-    #[inline(always)]
-    fn some(self) -> bool {
-        self.to_bitmask() != 0
-    }
-    #[inline(always)]
-    fn holds(self, l: usize) -> bool {
-        self.to_bitmask() & (1 << l) != 0
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
-impl Real for F64x4 {
-    type Mask = F64x4;
-    const LANES: usize = 4;
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        F64x4::splat(x)
-    }
-    #[inline(always)]
-    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
-        F64x4::new([f(0), f(1), f(2), f(3)])
-    }
-    #[inline(always)]
-    fn lane(self, l: usize) -> f64 {
-        self.to_array()[l]
-    }
-    #[inline(always)]
-    fn sin_cos(self) -> (Self, Self) {
-        F64x4::sin_cos(self)
-    }
-    #[inline(always)]
-    fn abs(self) -> Self {
-        F64x4::abs(self)
-    }
-    #[inline(always)]
-    fn to_sqrt(self) -> Self {
-        F64x4::sqrt(self)
-    }
-    #[inline(always)]
-    fn greater(self, other: Self) -> Self {
-        self.simd_gt(other)
-    }
-    #[inline(always)]
-    fn at_most(self, other: Self) -> Self {
-        self.simd_le(other)
-    }
-    #[inline(always)]
-    fn equals(self, other: Self) -> Self {
-        self.simd_eq(other)
-    }
-    #[inline(always)]
-    fn finite(self) -> Self {
-        F64x4::is_finite(self)
-    }
-    #[inline(always)]
-    fn select(mask: Self, yes: Self, no: Self) -> Self {
-        Select::select(mask, yes, no)
-    }
+/// Runs `f` with the lane kernels' default-build copies on this thread even where the CPU has
+/// AVX2: what lets a test check that both copies give the same bits.
+pub fn portable<R>(f: impl FnOnce() -> R) -> R {
+    let before = PORTABLE.replace(true);
+    let result = f();
+    PORTABLE.set(before);
+    result
 }
 
 #[cfg(test)]
@@ -229,6 +464,25 @@ mod tests {
         assert!(worst <= 2.0, "{worst} ulp");
     }
 
+    /// Against the `wide` crate's `f64x4::sin_cos` of a default (SSE2, no FMA) build, whose
+    /// operations this one follows: the same bits, including ±0, quadrant boundaries, NaN and ±∞.
+    /// (Built with FMA, `wide` fuses its multiply-adds and rounds differently.)
+    #[cfg(not(target_feature = "fma"))]
+    #[test]
+    fn sin_cos_is_bit_for_bit_wides() {
+        let mut xs: Vec<f64> = (0..100_001).map(|i| -1e3 + 2e3 * i as f64 / 100_000.0).collect();
+        xs.extend((0..2000).map(|i| 1.1f64.powi(i % 380) * if i % 2 == 0 { 1.0 } else { -1.0 }));
+        xs.extend((-40..40).map(|k| k as f64 * std::f64::consts::FRAC_PI_4));
+        xs.extend([0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e15, -3e15, f64::MIN_POSITIVE]);
+        for x in xs {
+            let (s, c) = Real::sin_cos(x);
+            let (ws, wc) = wide::f64x4::splat(x).sin_cos();
+            let (ws, wc) = (ws.to_array()[0], wc.to_array()[0]);
+            assert!(s.to_bits() == ws.to_bits() || s.is_nan() && ws.is_nan(), "sin {x}: {s} against {ws}");
+            assert!(c.to_bits() == wc.to_bits() || c.is_nan() && wc.is_nan(), "cos {x}: {c} against {wc}");
+        }
+    }
+
     #[test]
     fn every_lane_does_what_f64_does() {
         let xs = [0.3, -2.0, f64::NAN, 1e300];
@@ -240,6 +494,7 @@ mod tests {
             assert_eq!(Real::lane(c, l).to_bits(), c1.to_bits(), "lane {l}");
             assert_eq!(v.greater(F64x4::splat(0.0)).holds(l), x > 0.0);
             assert_eq!(v.finite().holds(l), x.is_finite());
+            assert_eq!(v.sign_negative().holds(l), x.is_sign_negative());
             let m = Real::lane(v.max_nan(F64x4::splat(0.5)), l);
             assert_eq!(m.to_bits(), Real::max_nan(x, 0.5).to_bits(), "lane {l}");
         }

@@ -2,7 +2,8 @@
 //! single `seismic run` takes) bit for bit, nonlinear and linear, full and partial lane groups;
 //! a lane whose step fails stops without stopping the others and its design runs alone (with
 //! step halving); the J1 evaluator's batched samples equal its one-at-a-time samples; and the
-//! fixed-size path agrees with the general driver (a separate implementation) to rounding.
+//! fixed-size path agrees with the general driver (a separate implementation) to rounding. The
+//! lane loops' AVX2 copies and default-build copies give the same bits.
 
 #[path = "common/designs.rs"]
 mod designs;
@@ -12,8 +13,10 @@ use std::path::Path;
 use designs::design;
 
 use seismic::app::{self, J1Evaluator};
+use seismic::frf::FrequencyResponse;
+use seismic::lanes;
 use seismic::metrics::{Layout, Peaks, ResponseRecorder};
-use seismic::model::{Absorber, Equations, Model, Structure};
+use seismic::model::{Absorber, Equations, LinearSystem, Model, Structure};
 use seismic::record::GroundMotion;
 use seismic::scenario::{AnalysisSettings, Scenario};
 use seismic::solver::Newmark;
@@ -49,6 +52,10 @@ fn every_lane_equals_its_design_run_alone() {
             let refs: Vec<&Structure> = models.iter().collect();
             let lanes = app::simulate_lanes(&refs, &ground, n, &a).unwrap().expect("the lane path applies");
             assert_eq!(lanes.len(), scales.len());
+            // The default-build copy of the kernel (where this CPU runs the AVX2 one) gives the
+            // same bits.
+            let portable = lanes::portable(|| app::simulate_lanes(&refs, &ground, n, &a)).unwrap().unwrap();
+            assert_eq!(portable, lanes, "{name} {equations:?} {scales:?}: portable and AVX2 copies");
             for (model, lane) in models.iter().zip(&lanes) {
                 let single = alone(model, &ground, n, &a).unwrap();
                 assert_eq!(lane.as_ref(), Some(&single), "{name} {equations:?} {scales:?}");
@@ -210,5 +217,22 @@ fn newton_iterations_count_the_converged_solves_on_both_paths() {
         println!("{stats:?}, {halvings} halvings");
         assert!(stats.retried_steps > 0);
         assert_eq!(stats.newton_iterations, stats.steps + halvings, "{stats:?}");
+    }
+}
+
+/// A response curve evaluated four frequencies at a time equals the frequencies one at a time,
+/// bit for bit, on both copies of the lane loop (AVX2 where the CPU has it, and the default
+/// build's); 0 Hz and a count that leaves a partial group included.
+#[test]
+fn a_curve_in_lanes_equals_its_points_one_at_a_time() {
+    let s = scenario("kobe");
+    for model in structures(&s, &[1.0, 1.7], Equations::Linear) {
+        let mut frf = FrequencyResponse::new(LinearSystem::at_rest(&model), 1);
+        let freqs: Vec<f64> = (0..203).map(|i| 0.05 * i as f64).collect();
+        let one: Vec<u64> = freqs.iter().map(|&f| frf.amplitude_ratio(f).to_bits()).collect();
+        let curve: Vec<u64> = frf.curve(&freqs).iter().map(|x| x.to_bits()).collect();
+        let portable: Vec<u64> = lanes::portable(|| frf.curve(&freqs)).iter().map(|x| x.to_bits()).collect();
+        assert_eq!(curve, one);
+        assert_eq!(portable, one);
     }
 }

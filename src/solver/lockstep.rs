@@ -301,7 +301,40 @@ impl<T: Real, const N: usize> Stepper<'_, T, N> {
 /// Newmark-β with `settings`, committing every step to `recorder`. With one lane a failed step
 /// is halved as the transient driver does; with several, a lane whose step fails stops (its
 /// error in [`Outcome::failures`]) and the others go on. Errs only when interrupted.
+///
+/// Several lanes run the loop's AVX2 copy where the CPU has AVX2 ([`crate::lanes::avx2`]):
+/// the same operations on 256-bit registers, so the same bits.
 pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
+    model: &Packed<T, N>,
+    settings: &NewmarkSettings,
+    excitation: &E,
+    substeps: usize,
+    recorder: &mut impl Recorder<T>,
+) -> Result<Outcome, IntegrationError> {
+    #[cfg(target_arch = "x86_64")]
+    if T::LANES > 1 && crate::lanes::avx2() {
+        // SAFETY: the CPU has AVX2, just checked.
+        return unsafe { integrate_avx2(model, settings, excitation, substeps, recorder) };
+    }
+    step_through(model, settings, excitation, substeps, recorder)
+}
+
+/// [`step_through`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
+    model: &Packed<T, N>,
+    settings: &NewmarkSettings,
+    excitation: &E,
+    substeps: usize,
+    recorder: &mut impl Recorder<T>,
+) -> Result<Outcome, IntegrationError> {
+    step_through(model, settings, excitation, substeps, recorder)
+}
+
+/// The step loop of [`integrate`], inlined into each of its copies.
+#[inline(always)]
+fn step_through<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
     settings: &NewmarkSettings,
     excitation: &E,
@@ -413,8 +446,9 @@ struct Run<'e, E: ?Sized> {
 impl<E: Excitation + ?Sized> Run<'_, E> {
     /// Advances the lanes in `active` by `h` from `t0` under excitation `(a_g0, a_g1)` at the
     /// step's ends; returns the lanes that failed, with their errors in `failures`. One lane
-    /// halves a failed step.
+    /// halves a failed step ([`Run::halve`]).
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn advance<T: Real, const N: usize>(
         &self,
         stepper: &mut Stepper<'_, T, N>,
@@ -445,13 +479,7 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
             if depth == 0 {
                 stats.retried_steps += 1;
             }
-            let half = 0.5 * h;
-            let a_mid = self.excitation.at(t0 + half);
-            let first = self.advance(stepper, st, t0, half, (a_g0, a_mid), depth + 1, active, stats, failures);
-            if first.some() {
-                return first;
-            }
-            return self.advance(stepper, st, t0 + half, half, (a_mid, a_g1), depth + 1, active, stats, failures);
+            return self.halve(stepper, st, t0, h, (a_g0, a_g1), depth, active, stats, failures);
         }
         if failed.some() {
             for (l, f) in failures.iter_mut().enumerate() {
@@ -465,5 +493,31 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
         std::mem::swap(&mut st.v0, &mut st.v1);
         std::mem::swap(&mut st.a0, &mut st.a1);
         failed
+    }
+
+    /// The step of `h` from `t0` (at halving depth `depth`) as two halves; the lanes that
+    /// failed in the first half that failed. Apart from [`Run::advance`], so that the step loop
+    /// inlines `advance` without a recursion.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn halve<T: Real, const N: usize>(
+        &self,
+        stepper: &mut Stepper<'_, T, N>,
+        st: &mut State<T, N>,
+        t0: f64,
+        h: f64,
+        (a_g0, a_g1): (f64, f64),
+        depth: u32,
+        active: T::Mask,
+        stats: &mut IntegrationStats,
+        failures: &mut [Option<IntegrationError>],
+    ) -> T::Mask {
+        let half = 0.5 * h;
+        let a_mid = self.excitation.at(t0 + half);
+        let first = self.advance(stepper, st, t0, half, (a_g0, a_mid), depth + 1, active, stats, failures);
+        if first.some() {
+            return first;
+        }
+        self.advance(stepper, st, t0 + half, half, (a_mid, a_g1), depth + 1, active, stats, failures)
     }
 }
