@@ -164,7 +164,14 @@ impl Matrices {
     /// system is singular.
     #[inline(always)]
     fn amplitude<T: Real>(&self, w: T, work: &mut Work<T>) -> T {
-        let (n, p) = (self.n, self.retained);
+        self.amplitude_with(w, work, self.retained)
+    }
+
+    /// [`Matrices::amplitude`] with the retained count `p` given, so that a caller that knows
+    /// it at compile time gets the loops unrolled.
+    #[inline(always)]
+    fn amplitude_with<T: Real>(&self, w: T, work: &mut Work<T>, p: usize) -> T {
+        let n = self.n;
         let w2 = w * w;
         for i in 0..p {
             for j in 0..p {
@@ -192,12 +199,25 @@ impl Matrices {
     }
 }
 
-/// Appends the amplitude ratios at `frequencies_hz` to `out`, four at a time.
+/// Appends the amplitude ratios at `frequencies_hz` to `out`, four at a time; the retained
+/// counts of one to three floors get loops of a size fixed at compile time.
 #[inline(always)]
 fn ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+    match m.retained {
+        1 => ratios_at::<1>(m, work, frequencies_hz, out),
+        2 => ratios_at::<2>(m, work, frequencies_hz, out),
+        3 => ratios_at::<3>(m, work, frequencies_hz, out),
+        _ => ratios_at::<0>(m, work, frequencies_hz, out),
+    }
+}
+
+/// [`ratios`] with `P` retained DOFs (0: as many as `m` has).
+#[inline(always)]
+fn ratios_at<const P: usize>(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+    let p = if P == 0 { m.retained } else { P };
     for chunk in frequencies_hz.chunks(F64x4::LANES) {
         let w = F64x4::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
-        let a = m.amplitude(w, work);
+        let a = m.amplitude_with(w, work, p);
         out.extend(chunk.iter().enumerate().map(|(l, &f)| if f == 0.0 { 1.0 } else { a.lane(l) }));
     }
 }
@@ -267,36 +287,66 @@ impl FrequencyResponse {
     /// The largest amplitude ratio in `[lo_hz, hi_hz]`: a grid of `grid` intervals, then a
     /// golden-section refinement around every grid maximum (interior or at an end).
     pub fn band_peak(&mut self, lo_hz: f64, hi_hz: f64, grid: usize) -> Peak {
-        let step = (hi_hz - lo_hz) / grid as f64;
-        let grid_hz: Vec<f64> = (0..=grid).map(|i| lo_hz + step * i as f64).collect();
-        let values = self.amplitude_ratios(&grid_hz);
-        if let Some(i) = values.iter().position(|v| v.is_nan()) {
-            return Peak { frequency_hz: lo_hz + step * i as f64, amplitude: f64::NAN };
-        }
-        let maxima: Vec<usize> = (0..=grid)
-            .filter(|&i| {
-                let left = if i == 0 { f64::NEG_INFINITY } else { values[i - 1] };
-                let right = if i == grid { f64::NEG_INFINITY } else { values[i + 1] };
-                values[i] >= left && values[i] >= right
+        self.band_peaks(&[(lo_hz, hi_hz)], grid)[0]
+    }
+
+    /// [`FrequencyResponse::band_peak`] of every band `(lo_hz, hi_hz)` in `bands`, their grids
+    /// and refinements evaluated together (each value the same as alone).
+    pub fn band_peaks(&mut self, bands: &[(f64, f64)], grid: usize) -> Vec<Peak> {
+        let points: Vec<f64> = bands
+            .iter()
+            .flat_map(|&(lo, hi)| {
+                let step = (hi - lo) / grid as f64;
+                (0..=grid).map(move |i| lo + step * i as f64)
             })
             .collect();
-        let brackets: Vec<(f64, f64)> = maxima
-            .iter()
-            .map(|&i| ((lo_hz + step * (i as f64 - 1.0)).max(lo_hz), (lo_hz + step * (i as f64 + 1.0)).min(hi_hz)))
-            .collect();
-        let refined = self.golden_maxima(&brackets);
-        let mut best = Peak { frequency_hz: lo_hz, amplitude: f64::NEG_INFINITY };
-        for (&i, p) in maxima.iter().zip(refined) {
-            let p = if p.amplitude >= values[i] {
-                p
-            } else {
-                Peak { frequency_hz: lo_hz + step * i as f64, amplitude: values[i] }
-            };
-            if p.amplitude > best.amplitude {
-                best = p;
+        let values = self.amplitude_ratios(&points);
+        // Per band, its grid values and maxima (a NaN answers for the band at once).
+        let mut found: Vec<Result<Vec<usize>, Peak>> = Vec::with_capacity(bands.len());
+        let mut brackets = Vec::new();
+        for (&(lo_hz, hi_hz), values) in bands.iter().zip(values.chunks(grid + 1)) {
+            let step = (hi_hz - lo_hz) / grid as f64;
+            if let Some(i) = values.iter().position(|v| v.is_nan()) {
+                found.push(Err(Peak { frequency_hz: lo_hz + step * i as f64, amplitude: f64::NAN }));
+                continue;
             }
+            let maxima: Vec<usize> = (0..=grid)
+                .filter(|&i| {
+                    let left = if i == 0 { f64::NEG_INFINITY } else { values[i - 1] };
+                    let right = if i == grid { f64::NEG_INFINITY } else { values[i + 1] };
+                    values[i] >= left && values[i] >= right
+                })
+                .collect();
+            brackets.extend(maxima.iter().map(|&i| {
+                ((lo_hz + step * (i as f64 - 1.0)).max(lo_hz), (lo_hz + step * (i as f64 + 1.0)).min(hi_hz))
+            }));
+            found.push(Ok(maxima));
         }
-        best
+        let mut refined = self.golden_maxima(&brackets).into_iter();
+        let mut peaks = Vec::with_capacity(bands.len());
+        for ((&(lo_hz, hi_hz), values), maxima) in bands.iter().zip(values.chunks(grid + 1)).zip(found) {
+            let maxima = match maxima {
+                Ok(m) => m,
+                Err(nan) => {
+                    peaks.push(nan);
+                    continue;
+                }
+            };
+            let step = (hi_hz - lo_hz) / grid as f64;
+            let mut best = Peak { frequency_hz: lo_hz, amplitude: f64::NEG_INFINITY };
+            for (&i, p) in maxima.iter().zip(refined.by_ref()) {
+                let p = if p.amplitude >= values[i] {
+                    p
+                } else {
+                    Peak { frequency_hz: lo_hz + step * i as f64, amplitude: values[i] }
+                };
+                if p.amplitude > best.amplitude {
+                    best = p;
+                }
+            }
+            peaks.push(best);
+        }
+        peaks
     }
 
     /// Golden-section searches for the maximum of the amplitude ratio on each `[a, b]` of

@@ -66,6 +66,8 @@ impl Cost for FrfCost<'_> {
     fn cost(&self, x: &[f64]) -> f64 {
         let Some(mut frf) = self.response(&self.tunings(x)) else { return f64::NAN };
         let s = self.designer.settings;
-        s.bands.iter().map(|b| b.weight * frf.band_peak(b.lo_hz, b.hi_hz, s.peak_grid).amplitude).sum()
+        let edges: Vec<(f64, f64)> = s.bands.iter().map(|b| (b.lo_hz, b.hi_hz)).collect();
+        let peaks = frf.band_peaks(&edges, s.peak_grid);
+        s.bands.iter().zip(peaks).map(|(b, p)| b.weight * p.amplitude).sum()
     }
 }
