@@ -414,11 +414,6 @@ lane_type! {
     F64x4, M64x4, 4, [0 1 2 3]
 }
 
-lane_type! {
-    /// Eight `f64` lanes: eight designs stepped at once (two AVX2 registers a number).
-    F64x8, M64x8, 8, [0 1 2 3 4 5 6 7]
-}
-
 thread_local! {
     /// Set on a thread where the lane kernels must take their default-build copies.
     static PORTABLE: Cell<bool> = const { Cell::new(false) };
