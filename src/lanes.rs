@@ -435,10 +435,15 @@ pub fn avx2() -> bool {
 /// Runs `f` with the lane kernels' default-build copies on this thread even where the CPU has
 /// AVX2: what lets a test check that both copies give the same bits.
 pub fn portable<R>(f: impl FnOnce() -> R) -> R {
-    let before = PORTABLE.replace(true);
-    let result = f();
-    PORTABLE.set(before);
-    result
+    /// Puts the thread's setting back, also when `f` panics.
+    struct Restore(bool);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            PORTABLE.set(self.0);
+        }
+    }
+    let _restore = Restore(PORTABLE.replace(true));
+    f()
 }
 
 #[cfg(test)]
@@ -466,21 +471,39 @@ mod tests {
     #[test]
     fn sin_cos_is_bit_for_bit_wides() {
         let mut xs: Vec<f64> = (0..100_001).map(|i| -1e3 + 2e3 * i as f64 / 100_000.0).collect();
-        xs.extend((0..2000).map(|i| 1.1f64.powi(i % 380) * if i % 2 == 0 { 1.0 } else { -1.0 }));
+        // Magnitudes 1 to 1.1^379 ≈ 5e15, each of both signs.
+        xs.extend((0..760).map(|i| 1.1f64.powi(i / 2) * if i % 2 == 0 { 1.0 } else { -1.0 }));
         xs.extend((-40..40).map(|k| k as f64 * std::f64::consts::FRAC_PI_4));
-        xs.extend([0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e15, -3e15, f64::MIN_POSITIVE]);
-        for x in xs {
+        // Up to the end of the range: 2^52 · π/2 ≈ 7.07e15.
+        let edge = 4_503_599_627_370_496.0 * std::f64::consts::FRAC_PI_2;
+        xs.extend((1..200).map(|k| edge * (1.0 - k as f64 * 1e-4)));
+        xs.extend([0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e15, -3e15, f64::MIN_POSITIVE, 4.0, -5.0]);
+        for four in xs.chunks(4) {
+            let x = F64x4::from_fn(|l| four[l % four.len()]);
             let (s, c) = Real::sin_cos(x);
-            let (ws, wc) = wide::f64x4::splat(x).sin_cos();
-            let (ws, wc) = (ws.to_array()[0], wc.to_array()[0]);
-            assert!(s.to_bits() == ws.to_bits() || s.is_nan() && ws.is_nan(), "sin {x}: {s} against {ws}");
-            assert!(c.to_bits() == wc.to_bits() || c.is_nan() && wc.is_nan(), "cos {x}: {c} against {wc}");
+            let (ws, wc) = wide::f64x4::new(x.to_array()).sin_cos();
+            for l in 0..4 {
+                let (x, ws, wc) = (x.lane(l), ws.to_array()[l], wc.to_array()[l]);
+                let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || a.is_nan() && b.is_nan();
+                assert!(same(s.lane(l), ws), "sin {x}: {} against {ws}", s.lane(l));
+                assert!(same(c.lane(l), wc), "cos {x}: {} against {wc}", c.lane(l));
+                // One design computes what its lane computes.
+                let (s1, c1) = Real::sin_cos(x);
+                assert!(same(s1, ws) && same(c1, wc), "f64 at {x}");
+            }
         }
     }
 
     #[test]
     fn every_lane_does_what_f64_does() {
-        let xs = [0.3, -2.0, f64::NAN, 1e300];
+        let xs = [0.3, -2.0, f64::NAN, 1e300, -0.0, 4.0, -5.0, 2.5];
+        for xs in xs.chunks(4) {
+            every_lane_of(xs.try_into().unwrap());
+        }
+        assert!(Real::max_nan(0.5, f64::NAN).is_nan() && Real::max_nan(f64::NAN, 0.5).is_nan());
+    }
+
+    fn every_lane_of(xs: [f64; 4]) {
         let v = F64x4::new(xs);
         let (s, c) = Real::sin_cos(v);
         for (l, &x) in xs.iter().enumerate() {
@@ -493,6 +516,5 @@ mod tests {
             let m = Real::lane(v.max_nan(F64x4::splat(0.5)), l);
             assert_eq!(m.to_bits(), Real::max_nan(x, 0.5).to_bits(), "lane {l}");
         }
-        assert!(Real::max_nan(0.5, f64::NAN).is_nan() && Real::max_nan(f64::NAN, 0.5).is_nan());
     }
 }

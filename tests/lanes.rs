@@ -16,7 +16,7 @@ use seismic::app::{self, J1Evaluator};
 use seismic::frf::FrequencyResponse;
 use seismic::lanes;
 use seismic::metrics::{Layout, Peaks, ResponseRecorder};
-use seismic::model::{Absorber, Equations, LinearSystem, Model, Structure};
+use seismic::model::{Absorber, Building, Equations, LinearSystem, Model, Structure};
 use seismic::record::GroundMotion;
 use seismic::scenario::{AnalysisSettings, Scenario};
 use seismic::solver::Newmark;
@@ -54,7 +54,12 @@ fn every_lane_equals_its_design_run_alone() {
             assert_eq!(lanes.len(), scales.len());
             // The default-build copy of the kernel (where this CPU runs the AVX2 one) gives the
             // same bits.
-            let portable = lanes::portable(|| app::simulate_lanes(&refs, &ground, n, &a)).unwrap().unwrap();
+            let portable = lanes::portable(|| {
+                assert!(!lanes::avx2(), "portable() turns the AVX2 copies off");
+                app::simulate_lanes(&refs, &ground, n, &a)
+            })
+            .unwrap()
+            .unwrap();
             assert_eq!(portable, lanes, "{name} {equations:?} {scales:?}: portable and AVX2 copies");
             for (model, lane) in models.iter().zip(&lanes) {
                 let single = alone(model, &ground, n, &a).unwrap();
@@ -220,19 +225,57 @@ fn newton_iterations_count_the_converged_solves_on_both_paths() {
     }
 }
 
+/// The AVX2 copies are what runs where the CPU has AVX2 (so that the comparisons with the
+/// default-build copies below and above compare two different codes there).
+#[test]
+fn the_avx2_copies_run_where_the_cpu_has_avx2() {
+    #[cfg(target_arch = "x86_64")]
+    assert_eq!(lanes::avx2(), std::is_x86_feature_detected!("avx2"));
+    assert!(!lanes::portable(lanes::avx2));
+}
+
+/// Frequency responses of bare chain buildings of one to five floors and of the paper's
+/// building with absorbers: every retained size the lane loop is compiled for (one to three
+/// DOFs, and the general one).
+fn responses(s: &Scenario) -> Vec<FrequencyResponse> {
+    let mut out: Vec<FrequencyResponse> = (1..=5)
+        .map(|n| {
+            let b = Building::new(vec![2.0; n], vec![900.0 + 50.0 * n as f64; n], vec![0.02; n]).unwrap();
+            FrequencyResponse::new(LinearSystem::at_rest(&Structure::bare(&b, 9.81).unwrap()), 0)
+        })
+        .collect();
+    for model in structures(s, &[1.0, 1.7], Equations::Linear) {
+        out.push(FrequencyResponse::new(LinearSystem::at_rest(&model), 1));
+    }
+    out
+}
+
 /// A response curve evaluated four frequencies at a time equals the frequencies one at a time,
 /// bit for bit, on both copies of the lane loop (AVX2 where the CPU has it, and the default
 /// build's); 0 Hz and a count that leaves a partial group included.
 #[test]
 fn a_curve_in_lanes_equals_its_points_one_at_a_time() {
-    let s = scenario("kobe");
-    for model in structures(&s, &[1.0, 1.7], Equations::Linear) {
-        let mut frf = FrequencyResponse::new(LinearSystem::at_rest(&model), 1);
+    for mut frf in responses(&scenario("kobe")) {
         let freqs: Vec<f64> = (0..203).map(|i| 0.05 * i as f64).collect();
         let one: Vec<u64> = freqs.iter().map(|&f| frf.amplitude_ratio(f).to_bits()).collect();
         let curve: Vec<u64> = frf.curve(&freqs).iter().map(|x| x.to_bits()).collect();
         let portable: Vec<u64> = lanes::portable(|| frf.curve(&freqs)).iter().map(|x| x.to_bits()).collect();
         assert_eq!(curve, one);
         assert_eq!(portable, one);
+    }
+}
+
+/// Peaks of several bands searched together equal each band searched alone (bands with one
+/// maximum, several, and maxima at a band's ends), bit for bit.
+#[test]
+fn bands_searched_together_equal_each_band_alone() {
+    let bands = [(0.5, 1.0), (1.0, 4.0), (2.0, 2.3), (3.0, 9.0), (0.2, 12.0), (6.0, 6.5)];
+    for mut frf in responses(&scenario("kobe")) {
+        let together = frf.band_peaks(&bands, 40);
+        for (&(lo, hi), p) in bands.iter().zip(&together) {
+            let alone = frf.band_peak(lo, hi, 40);
+            assert_eq!(p.frequency_hz.to_bits(), alone.frequency_hz.to_bits(), "{lo}-{hi} Hz");
+            assert_eq!(p.amplitude.to_bits(), alone.amplitude.to_bits(), "{lo}-{hi} Hz");
+        }
     }
 }

@@ -495,8 +495,8 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
         failed
     }
 
-    /// The step of `h` from `t0` (at halving depth `depth`) as two halves; the lanes that
-    /// failed in the first half that failed. Apart from [`Run::advance`], so that the step loop
+    /// The step of `h` from `t0` (at halving depth `depth`) as two halves; the first half's
+    /// failed lanes if any, else the second half's. Apart from [`Run::advance`], so that the step loop
     /// inlines `advance` without a recursion.
     #[allow(clippy::too_many_arguments)]
     #[inline(never)]
