@@ -232,6 +232,10 @@ fn the_avx2_copies_run_where_the_cpu_has_avx2() {
     #[cfg(target_arch = "x86_64")]
     assert_eq!(lanes::avx2(), std::is_x86_feature_detected!("avx2"));
     assert!(!lanes::portable(lanes::avx2));
+    // A panic inside portable() leaves the thread's setting as it was.
+    let before = lanes::avx2();
+    assert!(std::panic::catch_unwind(|| lanes::portable(|| panic!("inside"))).is_err());
+    assert_eq!(lanes::avx2(), before);
 }
 
 /// Frequency responses of bare chain buildings of one to five floors and of the paper's

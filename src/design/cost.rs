@@ -24,6 +24,8 @@ pub struct FrfCost<'a> {
     designer: &'a Designer<'a>,
     fixed: Vec<Option<Tuning>>,
     bounds: Vec<(f64, f64)>,
+    /// The bands' edges `(lo_hz, hi_hz)`, as the frequency response takes them.
+    edges: Vec<(f64, f64)>,
 }
 
 impl<'a> FrfCost<'a> {
@@ -31,7 +33,8 @@ impl<'a> FrfCost<'a> {
         let s = designer.settings;
         let free = fixed.iter().filter(|t| t.is_none()).count();
         let bounds = (0..free).flat_map(|_| [s.frequency_ratio_bounds, s.damping_ratio_bounds]).collect();
-        Self { designer, fixed, bounds }
+        let edges = s.bands.iter().map(|b| (b.lo_hz, b.hi_hz)).collect();
+        Self { designer, fixed, bounds, edges }
     }
 
     /// Every absorber's tuning for the variables `x`.
@@ -66,8 +69,7 @@ impl Cost for FrfCost<'_> {
     fn cost(&self, x: &[f64]) -> f64 {
         let Some(mut frf) = self.response(&self.tunings(x)) else { return f64::NAN };
         let s = self.designer.settings;
-        let edges: Vec<(f64, f64)> = s.bands.iter().map(|b| (b.lo_hz, b.hi_hz)).collect();
-        let peaks = frf.band_peaks(&edges, s.peak_grid);
+        let peaks = frf.band_peaks(&self.edges, s.peak_grid);
         s.bands.iter().zip(peaks).map(|(b, p)| b.weight * p.amplitude).sum()
     }
 }

@@ -357,29 +357,25 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized>(
     recorder.commit(0.0, a_g0, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
     let constants = Constants::new(h, settings);
     let mut stepper = Stepper { model, settings, cached: None, constants, why: [None; MAX_LANES] };
-    let mut stats = IntegrationStats::default();
-    let mut previous = a_g0;
+    let mut run = Run { excitation, max_halvings: settings.max_halvings, stats: IntegrationStats::default(), failures };
     for k in 1..=excitation.intervals() * substeps {
         if stopped.every() {
             break;
         }
         let a_g1 = excitation.at_step(k, substeps);
-        let t0 = (k - 1) as f64 * h;
-        let run = Run { excitation, max_halvings: settings.max_halvings };
-        let failed =
-            run.advance(&mut stepper, &mut st, t0, h, (previous, a_g1), 0, !stopped, &mut stats, &mut failures);
+        let span = Span { t0: (k - 1) as f64 * h, h, a_g1, depth: 0 };
+        let failed = run.advance(&mut stepper, &mut st, span, !stopped);
         let t1 = k as f64 * h;
-        let diverged = check_state(t1, &st, &mut failures, stopped | failed);
+        let diverged = check_state(t1, &st, &mut run.failures, stopped | failed);
         stopped = stopped | failed | diverged;
         if k % crate::interrupt::CHECK_EVERY == 0 && crate::interrupt::requested() {
             return Err(IntegrationError::Interrupted { time_s: t1 });
         }
         rest_stopped(stopped, &mut st);
         recorder.commit(t1, a_g1, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
-        stats.steps += 1;
-        previous = a_g1;
+        run.stats.steps += 1;
     }
-    Ok(Outcome { stats, failures })
+    Ok(Outcome { stats: run.stats, failures: run.failures })
 }
 
 /// Puts stopped lanes at rest, so that their numbers stay harmless while the others go on.
@@ -437,30 +433,37 @@ fn initial_accelerations<T: Real, const N: usize>(model: &Packed<T, N>, a_g: T, 
     singular
 }
 
-/// What a step needs besides the stepper: the excitation (for sub-steps) and the halving limit.
+/// What a step needs besides the stepper: the excitation (for sub-steps), the halving limit,
+/// and what the run has counted and which lanes have failed so far.
 struct Run<'e, E: ?Sized> {
     excitation: &'e E,
     max_halvings: u32,
+    stats: IntegrationStats,
+    failures: Vec<Option<IntegrationError>>,
+}
+
+/// One step to take: from `t0` by `h` (s) to the excitation `a_g1` (m/s²) at its end, after
+/// `depth` halvings.
+#[derive(Debug, Clone, Copy)]
+struct Span {
+    t0: f64,
+    h: f64,
+    a_g1: f64,
+    depth: u32,
 }
 
 impl<E: Excitation + ?Sized> Run<'_, E> {
-    /// Advances the lanes in `active` by `h` from `t0` under excitation `(a_g0, a_g1)` at the
-    /// step's ends; returns the lanes that failed, with their errors in `failures`. One lane
-    /// halves a failed step ([`Run::halve`]).
-    #[allow(clippy::too_many_arguments)]
+    /// Advances the lanes in `active` over `span`; returns the lanes that failed, with their
+    /// errors in `self.failures`. One lane halves a failed step ([`Run::halve`]).
     #[inline(always)]
     fn advance<T: Real, const N: usize>(
-        &self,
+        &mut self,
         stepper: &mut Stepper<'_, T, N>,
         st: &mut State<T, N>,
-        t0: f64,
-        h: f64,
-        (a_g0, a_g1): (f64, f64),
-        depth: u32,
+        span: Span,
         active: T::Mask,
-        stats: &mut IntegrationStats,
-        failures: &mut [Option<IntegrationError>],
     ) -> T::Mask {
+        let h = span.h;
         if stepper.constants.step_s != h {
             stepper.constants = Constants::new(h, stepper.settings);
         }
@@ -469,22 +472,22 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
         for i in 0..N {
             q1[i] = st.q0[i] + c.h * st.v0[i] + c.half_h2 * st.a0[i];
         }
-        let (failed, iterations) = stepper.newton(&c, T::splat(a_g1), st, &mut q1, active);
+        let (failed, iterations) = stepper.newton(&c, T::splat(span.a_g1), st, &mut q1, active);
         let failed = failed & active;
         if !failed.some() {
             // As the transient driver counts: the solves of steps that converged.
-            stats.newton_iterations += iterations;
+            self.stats.newton_iterations += iterations;
         }
-        if failed.some() && T::LANES == 1 && depth < self.max_halvings {
-            if depth == 0 {
-                stats.retried_steps += 1;
+        if failed.some() && T::LANES == 1 && span.depth < self.max_halvings {
+            if span.depth == 0 {
+                self.stats.retried_steps += 1;
             }
-            return self.halve(stepper, st, t0, h, (a_g0, a_g1), depth, active, stats, failures);
+            return self.halve(stepper, st, span, active);
         }
         if failed.some() {
-            for (l, f) in failures.iter_mut().enumerate() {
+            for (l, f) in self.failures.iter_mut().enumerate() {
                 if let (true, None, Some(failure)) = (failed.holds(l), &f, stepper.why[l]) {
-                    *f = Some(IntegrationError::Newton { time_s: t0 + h, failure, retries: depth });
+                    *f = Some(IntegrationError::Newton { time_s: span.t0 + h, failure, retries: span.depth });
                 }
             }
         }
@@ -495,29 +498,23 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
         failed
     }
 
-    /// The step of `h` from `t0` (at halving depth `depth`) as two halves; the first half's
-    /// failed lanes if any, else the second half's. Apart from [`Run::advance`], so that the step loop
-    /// inlines `advance` without a recursion.
-    #[allow(clippy::too_many_arguments)]
+    /// `span` as two halves; the first half's failed lanes if any, else the second half's.
+    /// Apart from [`Run::advance`], so that the step loop inlines `advance` without a recursion.
     #[inline(never)]
     fn halve<T: Real, const N: usize>(
-        &self,
+        &mut self,
         stepper: &mut Stepper<'_, T, N>,
         st: &mut State<T, N>,
-        t0: f64,
-        h: f64,
-        (a_g0, a_g1): (f64, f64),
-        depth: u32,
+        span: Span,
         active: T::Mask,
-        stats: &mut IntegrationStats,
-        failures: &mut [Option<IntegrationError>],
     ) -> T::Mask {
-        let half = 0.5 * h;
-        let a_mid = self.excitation.at(t0 + half);
-        let first = self.advance(stepper, st, t0, half, (a_g0, a_mid), depth + 1, active, stats, failures);
-        if first.some() {
-            return first;
+        let (h, depth) = (0.5 * span.h, span.depth + 1);
+        let a_mid = self.excitation.at(span.t0 + h);
+        let first = Span { h, a_g1: a_mid, depth, ..span };
+        let failed = self.advance(stepper, st, first, active);
+        if failed.some() {
+            return failed;
         }
-        self.advance(stepper, st, t0 + half, half, (a_mid, a_g1), depth + 1, active, stats, failures)
+        self.advance(stepper, st, Span { t0: span.t0 + h, h, a_g1: span.a_g1, depth }, active)
     }
 }
