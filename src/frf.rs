@@ -50,10 +50,11 @@ impl<T: Real> Cx<T> {
 }
 
 /// Gaussian elimination with partial pivoting on the `p × p` system in `a` (row-major) and `b`,
-/// lanewise; overwrites `b` with the solution. The mask holds where a lane's matrix is singular
-/// to working precision (a pivot below `1e-14` of the largest entry).
+/// lanewise; overwrites `b[from..]` with those unknowns of the solution (the back substitution
+/// stops at `from`: the unknowns above it are not needed). The mask holds where a lane's matrix
+/// is singular to working precision (a pivot below `1e-14` of the largest entry).
 #[inline(always)]
-fn solve_pivoted<T: Real>(a: &mut [Cx<T>], b: &mut [Cx<T>], p: usize) -> T::Mask {
+fn solve_pivoted<T: Real>(a: &mut [Cx<T>], b: &mut [Cx<T>], p: usize, from: usize) -> T::Mask {
     let mut scale = T::splat(0.0);
     for v in a.iter() {
         scale = v.norm1().max_nan(scale);
@@ -90,7 +91,7 @@ fn solve_pivoted<T: Real>(a: &mut [Cx<T>], b: &mut [Cx<T>], p: usize) -> T::Mask
             b[row] = b[row].sub(factor.mul(b[col]));
         }
     }
-    for row in (0..p).rev() {
+    for row in (from..p).rev() {
         let mut s = b[row];
         for k in row + 1..p {
             s = s.sub(a[row * p + k].mul(b[k]));
@@ -125,8 +126,10 @@ struct Matrices {
     n: usize,
     retained: usize,
     response_dof: usize,
-    /// Per condensed DOF, the retained DOFs it couples to.
-    couplings: Vec<Vec<usize>>,
+    /// Per condensed DOF d (from p), whether it couples to retained DOF i: entry `(d − p) p + i`.
+    /// A flag rather than a list, so that loops over a fixed `p` unroll and keep the work space
+    /// in registers.
+    couples: Vec<bool>,
 }
 
 /// A linear system ready for repeated frequency-response evaluations without allocation, one
@@ -164,36 +167,37 @@ impl Matrices {
     /// system is singular.
     #[inline(always)]
     fn amplitude<T: Real>(&self, w: T, work: &mut Work<T>) -> T {
-        self.amplitude_with(w, work, self.retained)
+        self.amplitude_with(w, &mut work.a, &mut work.b, self.retained)
     }
 
-    /// [`Matrices::amplitude`] with the retained count `p` given, so that a caller that knows
-    /// it at compile time gets the loops unrolled.
+    /// [`Matrices::amplitude`] with the retained count `p` given and the work space `a`
+    /// (`p × p`) and `b` (`p`), so that a caller that knows `p` at compile time gets the loops
+    /// unrolled and the work space in registers.
     #[inline(always)]
-    fn amplitude_with<T: Real>(&self, w: T, work: &mut Work<T>, p: usize) -> T {
+    fn amplitude_with<T: Real>(&self, w: T, a: &mut [Cx<T>], b: &mut [Cx<T>], p: usize) -> T {
         let n = self.n;
         let w2 = w * w;
         for i in 0..p {
             for j in 0..p {
-                work.a[i * p + j] = self.dynamic_stiffness(i, j, w, w2);
+                a[i * p + j] = self.dynamic_stiffness(i, j, w, w2);
             }
-            work.b[i] = Cx::new(w2 * T::splat(self.influence[i]), T::splat(0.0));
+            b[i] = Cx::new(w2 * T::splat(self.influence[i]), T::splat(0.0));
         }
         // Condense each trailing DOF a: A_rr −= A_ra A_ar / A_aa, b_r −= A_ra b_a / A_aa.
-        for (a, rows) in (p..n).zip(&self.couplings) {
-            let inv = Cx::new(T::splat(1.0), T::splat(0.0)).div(self.dynamic_stiffness(a, a, w, w2));
-            let b_a = Cx::new(w2 * T::splat(self.influence[a]), T::splat(0.0)).mul(inv);
-            for &i in rows {
-                let a_ia = self.dynamic_stiffness(i, a, w, w2);
-                for &j in rows {
-                    let a_aj = self.dynamic_stiffness(a, j, w, w2);
-                    work.a[i * p + j] = work.a[i * p + j].sub(a_ia.mul(a_aj).mul(inv));
+        for (d, couples) in (p..n).zip(self.couples.chunks_exact(p)) {
+            let inv = Cx::new(T::splat(1.0), T::splat(0.0)).div(self.dynamic_stiffness(d, d, w, w2));
+            let b_d = Cx::new(w2 * T::splat(self.influence[d]), T::splat(0.0)).mul(inv);
+            for i in (0..p).filter(|&i| couples[i]) {
+                let a_id = self.dynamic_stiffness(i, d, w, w2);
+                for j in (0..p).filter(|&j| couples[j]) {
+                    let a_dj = self.dynamic_stiffness(d, j, w, w2);
+                    a[i * p + j] = a[i * p + j].sub(a_id.mul(a_dj).mul(inv));
                 }
-                work.b[i] = work.b[i].sub(a_ia.mul(b_a));
+                b[i] = b[i].sub(a_id.mul(b_d));
             }
         }
-        let singular = solve_pivoted(&mut work.a, &mut work.b, p);
-        let x = work.b[self.response_dof].add(Cx::new(T::splat(1.0), T::splat(0.0)));
+        let singular = solve_pivoted(a, b, p, self.response_dof);
+        let x = b[self.response_dof].add(Cx::new(T::splat(1.0), T::splat(0.0)));
         let amplitude = (x.re * x.re + x.im * x.im).to_sqrt();
         T::select(singular | !amplitude.finite(), T::splat(f64::NAN), amplitude)
     }
@@ -215,10 +219,13 @@ fn ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mu
 #[inline(always)]
 fn ratios_at<const P: usize>(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
     let p = if P == 0 { m.retained } else { P };
+    // For a size known here, the work space is a local array (in registers once unrolled).
+    let mut local = ([Cx::default(); 9], [Cx::default(); 3]);
+    let (a, b) = if P == 0 { (&mut work.a[..], &mut work.b[..]) } else { (&mut local.0[..P * P], &mut local.1[..P]) };
     for chunk in frequencies_hz.chunks(F64x4::LANES) {
         let w = F64x4::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
-        let a = m.amplitude_with(w, work, p);
-        out.extend(chunk.iter().enumerate().map(|(l, &f)| if f == 0.0 { 1.0 } else { a.lane(l) }));
+        let amplitude = m.amplitude_with(w, a, b, p);
+        out.extend(chunk.iter().enumerate().map(|(l, &f)| if f == 0.0 { 1.0 } else { amplitude.lane(l) }));
     }
 }
 
@@ -234,8 +241,9 @@ impl FrequencyResponse {
     pub fn new(system: LinearSystem, response_dof: usize) -> Self {
         let n = system.mass.nrows();
         let retained = Self::retained_count(&system).max(response_dof + 1).min(n);
-        let couplings = (retained..n)
-            .map(|a| (0..retained).filter(|&i| coupled(&system, i, a) || coupled(&system, a, i)).collect())
+        let couples = (retained..n)
+            .flat_map(|d| (0..retained).map(move |i| (i, d)))
+            .map(|(i, d)| coupled(&system, i, d) || coupled(&system, d, i))
             .collect();
         let matrices = Matrices {
             stiffness: system.stiffness.as_slice().to_vec(),
@@ -245,7 +253,7 @@ impl FrequencyResponse {
             n,
             retained,
             response_dof,
-            couplings,
+            couples,
         };
         Self { matrices, one: Work::new(retained), four: Work::new(retained) }
     }

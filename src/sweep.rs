@@ -16,6 +16,10 @@ use crate::model::{Absorber, Structure};
 use crate::record::GroundMotion;
 use crate::scenario::{Scenario, SweepMode};
 
+/// Lane groups of jobs per chunk of a sweep: a chunk's rows reach the journal together, and its
+/// designs that share a step count share lanes (more groups per chunk, fuller lanes).
+const CHUNK_LANE_GROUPS: usize = 8;
+
 /// One point of a sweep: the mass ratio of every varied absorber.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepPoint {
@@ -338,9 +342,10 @@ pub fn sweep_with(
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = jobs.len();
     (hooks.progress)(0, total);
-    // Jobs go in chunks of one lane group: the chunk's designs step their records together.
+    // Jobs go in chunks of a few lane groups: the chunk's designs step their records together,
+    // in lanes of those that share a step count.
     let rows: Vec<Vec<Vec<SweepRow>>> = jobs
-        .par_chunks(F64x4::LANES)
+        .par_chunks(CHUNK_LANE_GROUPS * F64x4::LANES)
         .map(|chunk| {
             let todo: Vec<(&SweepPoint, usize)> =
                 chunk.iter().copied().filter(|&(p, d)| previous(p, d).is_none()).collect();

@@ -123,20 +123,27 @@ impl<'a> J1Evaluator<'a> {
                 }
             }
         }
-        for (n, ks) in by_steps {
-            for group in ks.chunks(F64x4::LANES).filter(|g| g.len() > 1) {
+        // The lane groups of every step count, stepped in parallel.
+        let groups: Vec<(usize, &[usize])> = by_steps
+            .iter()
+            .flat_map(|(&n, ks)| ks.chunks(F64x4::LANES).filter(|g| g.len() > 1).map(move |g| (n, g)))
+            .collect();
+        let stepped: Vec<Option<Vec<Option<Peaks>>>> = groups
+            .par_iter()
+            .map(|&(n, group)| {
                 let models: Vec<&Structure> = group.iter().filter_map(|&k| structures[k].as_ref().ok()).collect();
-                if let Ok(Some(peaks)) = simulate_lanes(&models, &self.records[i], n, a) {
-                    for (&k, p) in group.iter().zip(peaks) {
-                        if let Some(p) = p {
-                            known[k].insert(n, p);
-                        }
-                    }
+                simulate_lanes(&models, &self.records[i], n, a).ok().flatten()
+            })
+            .collect();
+        for (&(n, group), peaks) in groups.iter().zip(stepped) {
+            for (&k, p) in group.iter().zip(peaks.into_iter().flatten()) {
+                if let Some(p) = p {
+                    known[k].insert(n, p);
                 }
             }
         }
         structures
-            .into_iter()
+            .into_par_iter()
             .zip(designs)
             .zip(&known)
             .map(|((s, d), known)| self.evaluate_structure(&s?, d, i, known))

@@ -56,6 +56,37 @@ fn score(cost: &impl Cost, xs: Vec<Vec<f64>>) -> Vec<Evaluated> {
     xs.into_par_iter().map(|x| Evaluated { cost: cost.cost(&x), x }).collect()
 }
 
+/// The costs of the points scored so far, by their bits: a GA's children often repeat a point
+/// (a crossover of a parent with itself, a converged population), and a cost is a function of
+/// its point alone, so a repeat takes the cost it had.
+#[derive(Default)]
+struct Scored {
+    costs: std::collections::HashMap<Vec<u64>, f64>,
+}
+
+impl Scored {
+    fn key(x: &[f64]) -> Vec<u64> {
+        x.iter().map(|v| v.to_bits()).collect()
+    }
+
+    /// `xs` with their costs, scoring (in parallel) only the points not seen before, each once;
+    /// also the number of points scored.
+    fn score(&mut self, cost: &impl Cost, xs: Vec<Vec<f64>>) -> (Vec<Evaluated>, usize) {
+        let mut pending = std::collections::HashSet::new();
+        let new: Vec<Vec<f64>> = xs
+            .iter()
+            .filter(|x| !self.costs.contains_key(&Self::key(x)) && pending.insert(Self::key(x)))
+            .cloned()
+            .collect();
+        let scored = new.len();
+        for e in score(cost, new) {
+            self.costs.insert(Self::key(&e.x), e.cost);
+        }
+        let evaluated = xs.into_iter().map(|x| Evaluated { cost: self.costs[&Self::key(&x)], x }).collect();
+        (evaluated, scored)
+    }
+}
+
 fn random_point(rng: &mut impl Rng, bounds: &[(f64, f64)]) -> Vec<f64> {
     bounds.iter().map(|&(lo, hi)| if hi > lo { rng.random_range(lo..=hi) } else { lo }).collect()
 }
@@ -105,8 +136,9 @@ pub fn genetic_algorithm(cost: &impl Cost, s: &GaSettings, rng: &mut impl Rng) -
     let bounds = cost.bounds().to_vec();
     let nvar = bounds.len();
     let keep = ((s.population as f64 * s.keep_fraction).ceil() as usize).clamp(2, s.population);
-    let mut pop = score(cost, (0..s.population).map(|_| random_point(rng, &bounds)).collect());
-    let mut evaluations = pop.len();
+    let mut scored = Scored::default();
+    let (mut pop, mut evaluations) =
+        scored.score(cost, (0..s.population).map(|_| random_point(rng, &bounds)).collect());
     sort(&mut pop);
     let mut history = vec![generation(0, &pop)];
     let (mut best, mut stall) = (pop[0].cost, 0);
@@ -153,11 +185,11 @@ pub fn genetic_algorithm(cost: &impl Cost, s: &GaSettings, rng: &mut impl Rng) -
         }
         // Kept members that were not mutated keep their cost; the rest are scored.
         let (old, fresh): (Vec<_>, Vec<_>) = next.into_iter().enumerate().partition(|(i, _)| *i < keep && !mutated[*i]);
-        let mut scored: Vec<Evaluated> = old.into_iter().map(|(i, _)| pop[i].clone()).collect();
-        let fresh: Vec<Vec<f64>> = fresh.into_iter().map(|(_, x)| x).collect();
-        evaluations += fresh.len();
-        scored.extend(score(cost, fresh));
-        pop = scored;
+        let mut kept: Vec<Evaluated> = old.into_iter().map(|(i, _)| pop[i].clone()).collect();
+        let (fresh, count) = scored.score(cost, fresh.into_iter().map(|(_, x)| x).collect());
+        evaluations += count;
+        kept.extend(fresh);
+        pop = kept;
         sort(&mut pop);
         history.push(generation(g, &pop));
         if pop[0].cost < best - 1e-9 * best.abs() {
@@ -303,4 +335,42 @@ pub fn nelder_mead(cost: &impl Cost, start: &[f64], step: f64, max_evaluations: 
     }
     sort(&mut simplex);
     Optimum { best: simplex[0].clone(), history: Vec::new(), evaluations }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use std::collections::HashMap;
+    use std::sync::Mutex;
+
+    /// A bowl, counting the calls per point.
+    struct Counting {
+        bounds: Vec<(f64, f64)>,
+        calls: Mutex<HashMap<Vec<u64>, usize>>,
+    }
+
+    impl Cost for Counting {
+        fn bounds(&self) -> &[(f64, f64)] {
+            &self.bounds
+        }
+        fn cost(&self, x: &[f64]) -> f64 {
+            *self.calls.lock().unwrap().entry(x.iter().map(|v| v.to_bits()).collect()).or_default() += 1;
+            x.iter().map(|v| (v - 0.3) * (v - 0.3)).sum()
+        }
+    }
+
+    #[test]
+    fn the_ga_scores_each_point_once_and_a_repeat_keeps_its_cost() {
+        let cost = Counting { bounds: vec![(0.0, 1.0); 2], calls: Mutex::new(HashMap::new()) };
+        let s = GaSettings { max_generations: 60, stall_generations: 60, ..Default::default() };
+        let o = genetic_algorithm(&cost, &s, &mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
+        let calls = cost.calls.into_inner().unwrap();
+        assert!(calls.values().all(|&c| c == 1), "a point was scored twice");
+        assert_eq!(o.evaluations, calls.len());
+        // Repeats happened (fewer scored than a population of 16 over 60 generations of 8
+        // children asks for), and the best point's cost is its cost.
+        assert!(o.evaluations < 16 + 60 * 8, "{} evaluations: no repeat to skip", o.evaluations);
+        assert_eq!(o.best.cost, o.best.x.iter().map(|v| (v - 0.3) * (v - 0.3)).sum::<f64>());
+    }
 }
