@@ -151,8 +151,9 @@ impl<T: Real> Constants<T> {
 struct Stepper<'m, T: Real, const N: usize> {
     model: &'m Packed<T, N>,
     settings: &'m NewmarkSettings,
-    /// A linear model's factors and the step they belong to.
-    cached: Option<(u64, Factors<T, N>)>,
+    /// The last factors, and for a linear model the step (its bits) they belong to.
+    factors: Factors<T, N>,
+    cached: Option<u64>,
     /// The constants of the last step size.
     constants: Constants<T>,
     /// Per lane, why its last Newton solve failed (written when one fails).
@@ -211,23 +212,22 @@ impl<T: Real, const N: usize> Stepper<'_, T, N> {
         q1: &[T; N],
         a_g: T,
         k: &mut [[T; N]; N],
-    ) -> (Factors<T, N>, T::Mask) {
+    ) -> (&Factors<T, N>, T::Mask) {
         if !self.model.is_linear() {
-            return Factors::new(k);
+            let (f, singular) = Factors::new(k);
+            self.factors = f;
+            return (&self.factors, singular);
         }
-        if let Some((key, f)) = self.cached {
-            if key == c.step_s.to_bits() {
-                return (f, <T::Mask as Mask>::uniform(false));
-            }
+        if self.cached == Some(c.step_s.to_bits()) {
+            return (&self.factors, <T::Mask as Mask>::uniform(false));
         }
         let mut r = [T::splat(0.0); N];
         let s = StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] };
         self.model.evaluate(s, a_g, &mut r, Some((c.weights, k)));
         let (f, singular) = Factors::new(k);
-        if !singular.some() {
-            self.cached = Some((c.step_s.to_bits(), f));
-        }
-        (f, singular)
+        self.factors = f;
+        self.cached = (!singular.some()).then_some(c.step_s.to_bits());
+        (&self.factors, singular)
     }
 
     /// Solves one step to the excitation `a_g1` at its end for the lanes in `active`, from the
@@ -356,7 +356,14 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized>(
     let mut stopped = singular;
     recorder.commit(0.0, a_g0, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
     let constants = Constants::new(h, settings);
-    let mut stepper = Stepper { model, settings, cached: None, constants, why: [None; MAX_LANES] };
+    let mut stepper = Stepper {
+        model,
+        settings,
+        cached: None,
+        factors: Factors { lu: [zero; N], inverse_pivots: zero },
+        constants,
+        why: [None; MAX_LANES],
+    };
     let mut run = Run { excitation, max_halvings: settings.max_halvings, stats: IntegrationStats::default(), failures };
     for k in 1..=excitation.intervals() * substeps {
         if stopped.every() {
