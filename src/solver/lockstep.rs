@@ -148,7 +148,7 @@ impl<T: Real> Constants<T> {
 }
 
 /// Newmark-β over a packed model with the driver's settings.
-struct Stepper<'m, T: Real, const N: usize> {
+struct Stepper<'m, T: Real, const N: usize, const LINEAR: bool> {
     model: &'m Packed<T, N>,
     settings: &'m NewmarkSettings,
     /// The last factors, and for a linear model the step (its bits) they belong to.
@@ -175,7 +175,7 @@ fn fail<M: Mask>(mask: M, failed: &mut M, done: &mut M, record: &mut [Option<New
     }
 }
 
-impl<T: Real, const N: usize> Stepper<'_, T, N> {
+impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
     /// Newmark's `a1`, `v1` for trial end displacements `q1` over a step of `h` s.
     #[inline(always)]
     fn kinematics(c: &Constants<T>, q1: &[T; N], st: &mut State<T, N>) {
@@ -199,7 +199,7 @@ impl<T: Real, const N: usize> Stepper<'_, T, N> {
     ) {
         Self::kinematics(c, q1, st);
         let s = StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] };
-        let tangent = k.filter(|_| !self.model.is_linear()).map(|k| (c.weights, k));
+        let tangent = k.filter(|_| !LINEAR).map(|k| (c.weights, k));
         self.model.evaluate(s, a_g, r, tangent);
     }
 
@@ -213,7 +213,7 @@ impl<T: Real, const N: usize> Stepper<'_, T, N> {
         a_g: T,
         k: &mut [[T; N]; N],
     ) -> (&Factors<T, N>, T::Mask) {
-        if !self.model.is_linear() {
+        if !LINEAR {
             let (f, singular) = Factors::new(k);
             self.factors = f;
             return (&self.factors, singular);
@@ -316,7 +316,7 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
         // SAFETY: the CPU has AVX2, just checked.
         return unsafe { integrate_avx2(model, settings, excitation, substeps, recorder) };
     }
-    step_through(model, settings, excitation, substeps, recorder)
+    step_either(model, settings, excitation, substeps, recorder)
 }
 
 /// [`step_through`] compiled for AVX2.
@@ -329,12 +329,29 @@ fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
     substeps: usize,
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
-    step_through(model, settings, excitation, substeps, recorder)
+    step_either(model, settings, excitation, substeps, recorder)
 }
 
-/// The step loop of [`integrate`], inlined into each of its copies.
+/// [`step_through`] for a linear model or a nonlinear one: two loops, so that a linear one
+/// has no tangent code in it.
 #[inline(always)]
-fn step_through<T: Real, const N: usize, E: Excitation + ?Sized>(
+fn step_either<T: Real, const N: usize, E: Excitation + ?Sized>(
+    model: &Packed<T, N>,
+    settings: &NewmarkSettings,
+    excitation: &E,
+    substeps: usize,
+    recorder: &mut impl Recorder<T>,
+) -> Result<Outcome, IntegrationError> {
+    if model.is_linear() {
+        step_through::<T, N, E, true>(model, settings, excitation, substeps, recorder)
+    } else {
+        step_through::<T, N, E, false>(model, settings, excitation, substeps, recorder)
+    }
+}
+
+/// The step loop of [`integrate`], inlined into each of its copies; `LINEAR` as the model is.
+#[inline(always)]
+fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: bool>(
     model: &Packed<T, N>,
     settings: &NewmarkSettings,
     excitation: &E,
@@ -356,7 +373,7 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized>(
     let mut stopped = singular;
     recorder.commit(0.0, a_g0, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
     let constants = Constants::new(h, settings);
-    let mut stepper = Stepper {
+    let mut stepper = Stepper::<T, N, LINEAR> {
         model,
         settings,
         cached: None,
@@ -463,9 +480,9 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
     /// Advances the lanes in `active` over `span`; returns the lanes that failed, with their
     /// errors in `self.failures`. One lane halves a failed step ([`Run::halve`]).
     #[inline(always)]
-    fn advance<T: Real, const N: usize>(
+    fn advance<T: Real, const N: usize, const L: bool>(
         &mut self,
-        stepper: &mut Stepper<'_, T, N>,
+        stepper: &mut Stepper<'_, T, N, L>,
         st: &mut State<T, N>,
         span: Span,
         active: T::Mask,
@@ -508,9 +525,9 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
     /// `span` as two halves; the first half's failed lanes if any, else the second half's.
     /// Apart from [`Run::advance`], so that the step loop inlines `advance` without a recursion.
     #[inline(never)]
-    fn halve<T: Real, const N: usize>(
+    fn halve<T: Real, const N: usize, const L: bool>(
         &mut self,
-        stepper: &mut Stepper<'_, T, N>,
+        stepper: &mut Stepper<'_, T, N, L>,
         st: &mut State<T, N>,
         span: Span,
         active: T::Mask,
