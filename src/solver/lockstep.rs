@@ -302,8 +302,9 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
 /// is halved as the transient driver does; with several, a lane whose step fails stops (its
 /// error in [`Outcome::failures`]) and the others go on. Errs only when interrupted.
 ///
-/// Several lanes run the loop's AVX2 copy where the CPU has AVX2 ([`crate::lanes::avx2`]):
-/// the same operations on 256-bit registers, so the same bits.
+/// The loop's AVX2 copy runs where the CPU has AVX2 ([`crate::lanes::avx2`]): the same
+/// operations (on 256-bit registers for lanes, in the three-operand encoding for one design),
+/// so the same bits.
 pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
     settings: &NewmarkSettings,
@@ -312,7 +313,7 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
     #[cfg(target_arch = "x86_64")]
-    if T::LANES > 1 && crate::lanes::avx2() {
+    if crate::lanes::avx2() {
         // SAFETY: the CPU has AVX2, just checked.
         return unsafe { integrate_avx2(model, settings, excitation, substeps, recorder) };
     }
