@@ -101,6 +101,24 @@ fn solve_pivoted<T: Real>(a: &mut [Cx<T>], b: &mut [Cx<T>], p: usize, from: usiz
     singular
 }
 
+/// The unknown `from` (0 or 1) of the 2 × 2 system in `a` (row-major) and `b` by Cramer's
+/// rule, forward stable for two unknowns (Higham, *Accuracy and Stability of Numerical
+/// Algorithms*, 2nd ed., §1.10.1), into `b[from]`; a third of the operations of
+/// [`solve_pivoted`]. The mask holds where partial pivoting would take a pivot below `1e-14` of
+/// the largest entry (sizes in `|re| + |im|`): the first pivot, the larger of column 0, or the
+/// second, `det / first`.
+#[inline(always)]
+fn solve_2x2<T: Real>(a: &[Cx<T>], b: &mut [Cx<T>], from: usize) -> T::Mask {
+    let larger = |x: T, y: T| T::select(x.greater(y), x, y);
+    let first = larger(a[0].norm1(), a[2].norm1());
+    let tiny = T::splat(1e-14) * larger(first, larger(a[1].norm1(), a[3].norm1()));
+    let det = a[0].mul(a[3]).sub(a[1].mul(a[2]));
+    // A NaN or infinite entry makes `det` so, and the comparisons false: singular too.
+    let singular = !first.greater(tiny) | !det.norm1().greater(tiny * first);
+    b[from] = if from == 0 { a[3].mul(b[0]).sub(a[1].mul(b[1])) } else { a[0].mul(b[1]).sub(a[2].mul(b[0])) }.div(det);
+    singular
+}
+
 /// Work space of one evaluation: the condensed matrix and right-hand side.
 #[derive(Debug, Clone)]
 struct Work<T> {
@@ -196,7 +214,8 @@ impl Matrices {
                 b[i] = b[i].sub(a_id.mul(b_d));
             }
         }
-        let singular = solve_pivoted(a, b, p, self.response_dof);
+        let singular =
+            if p == 2 { solve_2x2(a, b, self.response_dof) } else { solve_pivoted(a, b, p, self.response_dof) };
         let x = b[self.response_dof].add(Cx::new(T::splat(1.0), T::splat(0.0)));
         let amplitude = (x.re * x.re + x.im * x.im).to_sqrt();
         T::select(singular | !amplitude.finite(), T::splat(f64::NAN), amplitude)

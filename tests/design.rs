@@ -88,6 +88,25 @@ fn bare_frf_matches_the_modal_sum_for_classical_damping() {
     assert!(worst < 1e-9, "{worst}");
 }
 
+/// An undamped two-storey chain (m, k equal) at its natural frequencies, ω² = (k/m)(3 ∓ √5)/2:
+/// the dynamic stiffness is singular and the response NaN, one frequency at a time and in lanes;
+/// 1e-6 off a natural frequency the response is finite and large.
+#[test]
+fn the_response_of_an_undamped_building_at_resonance_is_singular() {
+    let (m, k) = (3.0, 4000.0);
+    let building = Building::new(vec![m, m], vec![k, k], vec![0.0, 0.0]).unwrap();
+    let s = Structure::new(&building, Vec::new(), Equations::Linear, 9.81).unwrap();
+    let mut frf = seismic::frf::FrequencyResponse::new(LinearSystem::at_rest(&s), 1);
+    for sign in [-1.0, 1.0] {
+        let hz = ((k / m) * (3.0 + sign * 5f64.sqrt()) / 2.0).sqrt() / std::f64::consts::TAU;
+        assert!(frf.amplitude_ratio(hz).is_nan(), "{hz} Hz: {}", frf.amplitude_ratio(hz));
+        let curve = frf.curve(&[hz, hz * (1.0 + 1e-6), 0.5 * hz, hz]);
+        assert!(curve[0].is_nan() && curve[3].is_nan(), "{curve:?}");
+        assert!(curve[1].is_finite() && curve[1] > 1e4, "{curve:?}");
+        assert!(curve[2].is_finite(), "{curve:?}");
+    }
+}
+
 #[test]
 fn fixed_points_tuning_makes_the_invariant_points_equal() {
     // With f = 1/(1+μ), every damping passes through the same two points of height √(1 + 2/μ).
