@@ -82,7 +82,7 @@ pub struct Design {
     pub cost: f64,
     /// GA cost history per generation (empty unless a GA ran).
     pub ga_history: Vec<Generation>,
-    /// Cost evaluations the optimisers used.
+    /// Cost evaluations the optimisers used (the GA scores a repeated point once).
     pub evaluations: usize,
     /// Mean J1 over the records, where the design minimised it (`min-j1`).
     pub mean_j1: Option<f64>,

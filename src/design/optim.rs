@@ -40,7 +40,7 @@ pub struct Optimum {
     pub best: Evaluated,
     /// Cost history, one entry per generation (empty for local methods).
     pub history: Vec<Generation>,
-    /// Cost evaluations used.
+    /// Cost evaluations used (the GA scores a repeated point once).
     pub evaluations: usize,
 }
 
