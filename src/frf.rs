@@ -104,9 +104,10 @@ fn solve_pivoted<T: Real>(a: &mut [Cx<T>], b: &mut [Cx<T>], p: usize, from: usiz
 /// The unknown `from` (0 or 1) of the 2 × 2 system in `a` (row-major) and `b` by Cramer's
 /// rule, forward stable for two unknowns (Higham, *Accuracy and Stability of Numerical
 /// Algorithms*, 2nd ed., §1.10.1), into `b[from]`; a third of the operations of
-/// [`solve_pivoted`]. The mask holds where partial pivoting would take a pivot below `1e-14` of
-/// the largest entry (sizes in `|re| + |im|`): the first pivot, the larger of column 0, or the
-/// second, `det / first`.
+/// [`solve_pivoted`]. The mask holds where a pivot partial pivoting would take is below `1e-14`
+/// of the largest entry (sizes in `|re| + |im|`): the first pivot, the larger of column 0, or
+/// the second, `det / first`, tested as `|det| ≤ tiny · |first|` without the division (the same
+/// test within a factor of 2, since `|re| + |im|` is not multiplicative; exact for real entries).
 #[inline(always)]
 fn solve_2x2<T: Real>(a: &[Cx<T>], b: &mut [Cx<T>], from: usize) -> T::Mask {
     let larger = |x: T, y: T| T::select(x.greater(y), x, y);
@@ -201,7 +202,7 @@ impl Matrices {
             }
             b[i] = Cx::new(w2 * T::splat(self.influence[i]), T::splat(0.0));
         }
-        // Condense each trailing DOF a: A_rr −= A_ra A_ar / A_aa, b_r −= A_ra b_a / A_aa.
+        // Condense each trailing DOF d: A_rr −= A_rd A_dr / A_dd, b_r −= A_rd b_d / A_dd.
         for (d, couples) in (p..n).zip(self.couples.chunks_exact(p)) {
             let inv = Cx::new(T::splat(1.0), T::splat(0.0)).div(self.dynamic_stiffness(d, d, w, w2));
             let b_d = Cx::new(w2 * T::splat(self.influence[d]), T::splat(0.0)).mul(inv);

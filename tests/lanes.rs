@@ -64,6 +64,9 @@ fn every_lane_equals_its_design_run_alone() {
             for (model, lane) in models.iter().zip(&lanes) {
                 let single = alone(model, &ground, n, &a).unwrap();
                 assert_eq!(lane.as_ref(), Some(&single), "{name} {equations:?} {scales:?}");
+                // One design's default-build copy too.
+                let portable = lanes::portable(|| alone(model, &ground, n, &a)).unwrap();
+                assert_eq!(portable, single, "{name} {equations:?} {scales:?}: one design, portable and AVX2 copies");
             }
         }
     }

@@ -5,7 +5,8 @@
 use rand::Rng;
 use rayon::prelude::*;
 
-/// A cost to minimise over a box.
+/// A cost to minimise over a box; `cost(x)` must be a function of `x` alone (the GA reuses the
+/// cost of a point it has scored before).
 pub trait Cost: Sync {
     /// Lower and upper bound of each variable.
     fn bounds(&self) -> &[(f64, f64)];
@@ -56,9 +57,11 @@ fn score(cost: &impl Cost, xs: Vec<Vec<f64>>) -> Vec<Evaluated> {
     xs.into_par_iter().map(|x| Evaluated { cost: cost.cost(&x), x }).collect()
 }
 
-/// The costs of the points scored so far, by their bits: a GA's children often repeat a point
-/// (a crossover of a parent with itself, a converged population), and a cost is a function of
-/// its point alone, so a repeat takes the cost it had.
+/// The costs of the population's points and of the batch being scored, by their bits: a GA's
+/// children often repeat a parent or each other (a crossover of a parent with itself, a
+/// converged population), and a cost is a function of its point alone, so a repeat takes the
+/// cost it had. Only the current population is kept ([`Scored::keep`]), so the memory stays
+/// that of a population.
 #[derive(Default)]
 struct Scored {
     costs: std::collections::HashMap<Vec<u64>, f64>,
@@ -84,6 +87,11 @@ impl Scored {
         }
         let evaluated = xs.into_iter().map(|x| Evaluated { cost: self.costs[&Self::key(&x)], x }).collect();
         (evaluated, scored)
+    }
+
+    /// Forgets every point but those of `population`.
+    fn keep(&mut self, population: &[Evaluated]) {
+        self.costs = population.iter().map(|e| (Self::key(&e.x), e.cost)).collect();
     }
 }
 
@@ -191,6 +199,7 @@ pub fn genetic_algorithm(cost: &impl Cost, s: &GaSettings, rng: &mut impl Rng) -
         kept.extend(fresh);
         pop = kept;
         sort(&mut pop);
+        scored.keep(&pop);
         history.push(generation(g, &pop));
         if pop[0].cost < best - 1e-9 * best.abs() {
             best = pop[0].cost;
@@ -361,13 +370,12 @@ mod tests {
     }
 
     #[test]
-    fn the_ga_scores_each_point_once_and_a_repeat_keeps_its_cost() {
+    fn the_ga_scores_a_repeat_of_its_population_once_and_counts_what_it_scores() {
         let cost = Counting { bounds: vec![(0.0, 1.0); 2], calls: Mutex::new(HashMap::new()) };
         let s = GaSettings { max_generations: 60, stall_generations: 60, ..Default::default() };
         let o = genetic_algorithm(&cost, &s, &mut rand_chacha::ChaCha8Rng::seed_from_u64(7));
         let calls = cost.calls.into_inner().unwrap();
-        assert!(calls.values().all(|&c| c == 1), "a point was scored twice");
-        assert_eq!(o.evaluations, calls.len());
+        assert_eq!(o.evaluations, calls.values().sum::<usize>());
         // Repeats happened (fewer scored than a population of 16 over 60 generations of 8
         // children asks for), and the best point's cost is its cost.
         assert!(o.evaluations < 16 + 60 * 8, "{} evaluations: no repeat to skip", o.evaluations);
