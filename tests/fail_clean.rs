@@ -63,7 +63,7 @@ const PAPER: &str = concat!("\nname = \"case\"\n", paper_absorbers!());
 const RECORD: &str = "% Acc. in cm/sec^2 and dt=0.005 sec.\n0\n40\n-80\n60\n-20\n0\n";
 
 /// Writes `scenario` (with `extra` appended) and the short record into a fresh folder.
-fn setup(label: &str, records: &str, extra: &str) -> (PathBuf, PathBuf) {
+fn setup(label: &str, records: &str, extra: &str) -> (common::Scratch, PathBuf) {
     let dir = common::scratch(&format!("fc-{label}"));
     std::fs::write(dir.join("quake.txt"), RECORD).unwrap();
     let path = dir.join("scenario.toml");
@@ -322,7 +322,7 @@ fn absurd_sizes_and_work_are_refused_before_any_work() {
         ("tiny-step-dopri", "[analysis]\nstep_s = 1e-300\nintegrator = \"dopri\"\n".into(), vec!["max_steps"]),
     ];
     for (label, extra, expected) in cases {
-        let (_, path) = setup(label, "[[records]]\nfile = \"kobe\"\n", &extra);
+        let (_dir, path) = setup(label, "[[records]]\nfile = \"kobe\"\n", &extra);
         let out = path.parent().unwrap().join("out");
         let (code, err) = seismic_within(&["run", s(&path), "--out", s(&out)], Duration::from_secs(60));
         assert_clean_failure(code, &err, &expected);

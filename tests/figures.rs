@@ -68,7 +68,7 @@ fn assert_png_matches(dir: &Path, svg_name: &str) {
     assert!(dark > 200, "{svg_name}: {dark} dark pixels in the title band: the title was not drawn");
 }
 
-fn out_dir(name: &str) -> PathBuf {
+fn out_dir(name: &str) -> common::Scratch {
     let dir = common::scratch(name);
     let _ = std::fs::remove_dir_all(&dir);
     dir

@@ -4,6 +4,8 @@
 //! PROVENANCE.md, read by an independent reader — and every way a file used to be misread
 //! silently is now an error naming the file and the line.
 
+mod common;
+
 use std::path::Path;
 
 use seismic::record::{parse_record, ReadOptions, G_TO_M_S2};
@@ -85,8 +87,7 @@ fn every_agency_file_reads_with_its_stated_peak() {
 
 #[test]
 fn a_file_whose_samples_disagree_with_its_stated_peak_is_refused() {
-    let dir = std::env::temp_dir().join(format!("seismic-formats-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("formats");
     let knet = std::fs::read_to_string("tests/data/formats/knet/AOM0011801241951.NS").unwrap();
     let bad = dir.join("AOM.NS");
     std::fs::write(&bad, knet.replace("Max. Acc. (gal)   4.954", "Max. Acc. (gal)   49.54")).unwrap();
@@ -159,8 +160,7 @@ fn a_time_column_named_in_a_comment_header_is_the_time() {
     assert_eq!(g.dt_s(), 0.01);
     assert!((g.pga_m_s2() - 0.2 * G_TO_M_S2).abs() < 1e-15, "the time column is not read as the acceleration");
     // The scenario's dt_s must then agree with the time column.
-    let dir = std::env::temp_dir().join(format!("seismic-formats-c-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("formats-c");
     std::fs::write(dir.join("c.txt"), text).unwrap();
     let err = load(dir.join("c.txt").to_str().unwrap(), "dt_s = 0.02").unwrap_err();
     assert!(err.contains("the scenario gives dt = 0.02 but the file says 0.01"), "{err}");
@@ -210,8 +210,7 @@ fn cosmos_fields_that_touch_are_read_by_width() {
 
 /// Writes `text` to a fresh file named `name` and reads it as a record (default options).
 fn read_file(name: &str, text: &str, extra: &str) -> Result<seismic::record::GroundMotion, String> {
-    let dir = std::env::temp_dir().join(format!("seismic-formats-rt-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::scratch("formats-rt");
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     load(path.to_str().unwrap(), extra)
