@@ -932,3 +932,16 @@ fn red_team_messages_name_the_key_in_one_line() {
     let (code, _, err) = seismic(&["run", s(&odd), "--out", s(&dir.join("o"))]);
     assert_clean_failure(code, &err, &["two\\nlines.toml", "cannot read"]);
 }
+
+/// A test's scratch folder, files and all, is gone when the test lets it go (the suite used to
+/// leave every one of them in the system's temporary folder).
+#[test]
+fn scratch_folders_are_removed_when_the_test_ends() {
+    let dir = common::scratch("removed");
+    std::fs::create_dir_all(dir.join("out")).unwrap();
+    std::fs::write(dir.join("out").join("x.csv"), "a\n").unwrap();
+    let path = dir.to_path_buf();
+    assert!(path.join("out").join("x.csv").exists());
+    drop(dir);
+    assert!(!path.exists(), "{} left behind", path.display());
+}

@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::lanes::{F64x4, Real};
+use std::sync::Arc;
 
 /// J1 and the peaks behind it, for one record.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,7 +29,8 @@ pub struct J1Evaluator<'a> {
     records: &'a [GroundMotion],
     analysis: &'a AnalysisSettings,
     storey_height_m: Option<f64>,
-    uncontrolled: Mutex<HashMap<(usize, usize), f64>>,
+    /// The uncontrolled peak by (record, step count), m, each behind its own lock.
+    uncontrolled: Mutex<HashMap<(usize, usize), Arc<Mutex<Option<f64>>>>>,
 }
 
 impl<'a> J1Evaluator<'a> {
@@ -45,18 +47,20 @@ impl<'a> J1Evaluator<'a> {
 
     /// Peak response-floor displacement of the bare building under record `i` at `n` steps per
     /// interval, m; an error when it is zero (J1 would be undefined).
+    /// Computed once per (record, step count): a thread that asks while another computes it
+    /// waits for that one (an error is not kept: each asker gets its own).
     fn uncontrolled_peak(&self, i: usize, n: usize) -> Result<f64> {
-        if let Some(p) = self.uncontrolled.lock().ok().and_then(|m| m.get(&(i, n)).copied()) {
+        let slot = self.uncontrolled.lock().unwrap_or_else(|e| e.into_inner()).entry((i, n)).or_default().clone();
+        let mut peak = slot.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(p) = *peak {
             return Ok(p);
         }
         let a = self.analysis;
         let mut rec = ResponseRecorder::new(Layout::of(self.bare, a.response_floor), self.bare.dof_count(), None);
         simulate(self.bare, &self.records[i], n, a, &mut rec)?;
-        let peak = nonzero_response(rec.finish().0.response_m(), self.records[i].name())?;
-        if let Ok(mut m) = self.uncontrolled.lock() {
-            m.insert((i, n), peak);
-        }
-        Ok(peak)
+        let p = nonzero_response(rec.finish().0.response_m(), self.records[i].name())?;
+        *peak = Some(p);
+        Ok(p)
     }
 
     /// Controlled peaks and the uncontrolled peak under record `i` at `n` steps per interval.
