@@ -158,6 +158,23 @@ pub struct FrequencyResponse {
     matrices: Matrices,
     one: Work<f64>,
     four: Work<F64x4>,
+    scratch: Scratch,
+}
+
+/// Buffers the peak searches reuse, so that their batches allocate nothing.
+#[derive(Debug, Clone, Default)]
+struct Scratch {
+    /// Every band's grid, Hz, and its amplitude ratios.
+    grid_hz: Vec<f64>,
+    grid: Vec<f64>,
+    /// Per band, its grid maxima in `maxima` (a range) or the peak a NaN answers with.
+    bands: Vec<Result<std::ops::Range<usize>, Peak>>,
+    maxima: Vec<usize>,
+    /// One batch of the golden-section searches: the searches' points, Hz, their ratios, and
+    /// per point its (search, upper point?).
+    batch_hz: Vec<f64>,
+    batch: Vec<f64>,
+    owners: Vec<(usize, bool)>,
 }
 
 /// True when DOFs `i` and `j` of `s` are coupled by its mass, damping or stiffness.
@@ -249,6 +266,21 @@ fn ratios_at<const P: usize>(m: &Matrices, work: &mut Work<F64x4>, frequencies_h
     }
 }
 
+/// Overwrites `out` with the amplitude ratios at every frequency of `frequencies_hz`, four at a
+/// time in lanes (each value the same as alone). Where the CPU has AVX2
+/// ([`crate::lanes::avx2`]), the loop's AVX2 copy runs: the same bits.
+fn amplitude_ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    out.reserve(frequencies_hz.len());
+    #[cfg(target_arch = "x86_64")]
+    if crate::lanes::avx2() {
+        // SAFETY: the CPU has AVX2, just checked.
+        unsafe { ratios_avx2(m, work, frequencies_hz, out) };
+        return;
+    }
+    ratios(m, work, frequencies_hz, out);
+}
+
 /// [`ratios`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
@@ -275,7 +307,7 @@ impl FrequencyResponse {
             response_dof,
             couples,
         };
-        Self { matrices, one: Work::new(retained), four: Work::new(retained) }
+        Self { matrices, one: Work::new(retained), four: Work::new(retained), scratch: Scratch::default() }
     }
 
     /// The smallest p such that the trailing block p..n of M, C and K is diagonal (p ≥ 1).
@@ -293,23 +325,11 @@ impl FrequencyResponse {
         self.matrices.amplitude(w, &mut self.one)
     }
 
-    /// [`FrequencyResponse::amplitude_ratio`] at every frequency of `frequencies_hz`, four at a
-    /// time in lanes (each value the same as alone).
-    /// Where the CPU has AVX2 ([`crate::lanes::avx2`]), the loop's AVX2 copy runs: the same bits.
-    fn amplitude_ratios(&mut self, frequencies_hz: &[f64]) -> Vec<f64> {
-        let mut out = Vec::with_capacity(frequencies_hz.len());
-        #[cfg(target_arch = "x86_64")]
-        if crate::lanes::avx2() {
-            // SAFETY: the CPU has AVX2, just checked.
-            unsafe { ratios_avx2(&self.matrices, &mut self.four, frequencies_hz, &mut out) };
-            return out;
-        }
-        ratios(&self.matrices, &mut self.four, frequencies_hz, &mut out);
-        out
-    }
     /// Amplitude ratios over `frequencies_hz`.
     pub fn curve(&mut self, frequencies_hz: &[f64]) -> Vec<f64> {
-        self.amplitude_ratios(frequencies_hz)
+        let mut out = Vec::new();
+        amplitude_ratios(&self.matrices, &mut self.four, frequencies_hz, &mut out);
+        out
     }
 
     /// The largest amplitude ratio in `[lo_hz, hi_hz]`: a grid of `grid` intervals, then a
@@ -321,42 +341,43 @@ impl FrequencyResponse {
     /// [`FrequencyResponse::band_peak`] of every band `(lo_hz, hi_hz)` in `bands`, their grids
     /// and refinements evaluated together (each value the same as alone).
     pub fn band_peaks(&mut self, bands: &[(f64, f64)], grid: usize) -> Vec<Peak> {
-        let points: Vec<f64> = bands
-            .iter()
-            .flat_map(|&(lo, hi)| {
-                let step = (hi - lo) / grid as f64;
-                (0..=grid).map(move |i| lo + step * i as f64)
-            })
-            .collect();
-        let values = self.amplitude_ratios(&points);
-        // Per band, its grid values and maxima (a NaN answers for the band at once).
-        let mut found: Vec<Result<Vec<usize>, Peak>> = Vec::with_capacity(bands.len());
-        let mut brackets = Vec::new();
-        for (&(lo_hz, hi_hz), values) in bands.iter().zip(values.chunks(grid + 1)) {
+        let sc = &mut self.scratch;
+        sc.grid_hz.clear();
+        for &(lo, hi) in bands {
+            let step = (hi - lo) / grid as f64;
+            sc.grid_hz.extend((0..=grid).map(|i| lo + step * i as f64));
+        }
+        amplitude_ratios(&self.matrices, &mut self.four, &sc.grid_hz, &mut sc.grid);
+        // Per band, its grid maxima, bracketed for the refinement (a NaN answers for the band).
+        let mut searches = Vec::new();
+        sc.bands.clear();
+        sc.maxima.clear();
+        for (&(lo_hz, hi_hz), values) in bands.iter().zip(sc.grid.chunks(grid + 1)) {
             let step = (hi_hz - lo_hz) / grid as f64;
             if let Some(i) = values.iter().position(|v| v.is_nan()) {
-                found.push(Err(Peak { frequency_hz: lo_hz + step * i as f64, amplitude: f64::NAN }));
+                sc.bands.push(Err(Peak { frequency_hz: lo_hz + step * i as f64, amplitude: f64::NAN }));
                 continue;
             }
-            let maxima: Vec<usize> = (0..=grid)
-                .filter(|&i| {
-                    let left = if i == 0 { f64::NEG_INFINITY } else { values[i - 1] };
-                    let right = if i == grid { f64::NEG_INFINITY } else { values[i + 1] };
-                    values[i] >= left && values[i] >= right
-                })
-                .collect();
-            brackets.extend(maxima.iter().map(|&i| {
-                ((lo_hz + step * (i as f64 - 1.0)).max(lo_hz), (lo_hz + step * (i as f64 + 1.0)).min(hi_hz))
+            let first = sc.maxima.len();
+            sc.maxima.extend((0..=grid).filter(|&i| {
+                let left = if i == 0 { f64::NEG_INFINITY } else { values[i - 1] };
+                let right = if i == grid { f64::NEG_INFINITY } else { values[i + 1] };
+                values[i] >= left && values[i] >= right
             }));
-            found.push(Ok(maxima));
+            searches.extend(sc.maxima[first..].iter().map(|&i| {
+                Golden::new((lo_hz + step * (i as f64 - 1.0)).max(lo_hz), (lo_hz + step * (i as f64 + 1.0)).min(hi_hz))
+            }));
+            sc.bands.push(Ok(first..sc.maxima.len()));
         }
-        let mut refined = self.golden_maxima(&brackets).into_iter();
+        self.golden_maxima(&mut searches);
+        let sc = &self.scratch;
+        let mut refined = searches.iter().map(Golden::peak);
         let mut peaks = Vec::with_capacity(bands.len());
-        for ((&(lo_hz, hi_hz), values), maxima) in bands.iter().zip(values.chunks(grid + 1)).zip(found) {
-            let maxima = match maxima {
-                Ok(m) => m,
+        for ((&(lo_hz, hi_hz), values), found) in bands.iter().zip(sc.grid.chunks(grid + 1)).zip(&sc.bands) {
+            let maxima = match found {
+                Ok(range) => &sc.maxima[range.clone()],
                 Err(nan) => {
-                    peaks.push(nan);
+                    peaks.push(*nan);
                     continue;
                 }
             };
@@ -377,49 +398,31 @@ impl FrequencyResponse {
         peaks
     }
 
-    /// Golden-section searches for the maximum of the amplitude ratio on each `[a, b]` of
-    /// `brackets`, run side by side: each iteration evaluates every unfinished search's next
-    /// point in one batch of lanes, so each search takes the steps it would alone.
-    fn golden_maxima(&mut self, brackets: &[(f64, f64)]) -> Vec<Peak> {
-        const R: f64 = 0.618_033_988_749_894_9;
-        struct Search {
-            a: f64,
-            b: f64,
-            x1: f64,
-            x2: f64,
-            f1: f64,
-            f2: f64,
-        }
-        let mut searches: Vec<Search> = brackets
-            .iter()
-            .map(|&(a, b)| Search { a, b, x1: b - R * (b - a), x2: a + R * (b - a), f1: 0.0, f2: 0.0 })
-            .collect();
-        let starts: Vec<f64> = searches.iter().flat_map(|s| [s.x1, s.x2]).collect();
-        for (s, f) in searches.iter_mut().zip(self.amplitude_ratios(&starts).chunks(2)) {
+    /// Runs the golden-section `searches` for the maximum of the amplitude ratio side by side:
+    /// each iteration evaluates every unfinished search's next point in one batch of lanes, so
+    /// each search takes the steps it would alone.
+    fn golden_maxima(&mut self, searches: &mut [Golden]) {
+        let sc = &mut self.scratch;
+        sc.batch_hz.clear();
+        sc.batch_hz.extend(searches.iter().flat_map(|s| [s.x1, s.x2]));
+        amplitude_ratios(&self.matrices, &mut self.four, &sc.batch_hz, &mut sc.batch);
+        for (s, f) in searches.iter_mut().zip(sc.batch.chunks(2)) {
             (s.f1, s.f2) = (f[0], f[1]);
         }
         loop {
-            // (search, upper point?) of every search still narrowing, and where it evaluates next.
-            let mut next: Vec<(usize, bool, f64)> = Vec::new();
+            sc.batch_hz.clear();
+            sc.owners.clear();
             for (k, s) in searches.iter_mut().enumerate() {
-                if s.b - s.a <= 1e-7 * (1.0 + s.b.abs()) {
-                    continue;
-                }
-                if s.f1 < s.f2 {
-                    (s.a, s.x1, s.f1) = (s.x1, s.x2, s.f2);
-                    s.x2 = s.a + R * (s.b - s.a);
-                    next.push((k, true, s.x2));
-                } else {
-                    (s.b, s.x2, s.f2) = (s.x2, s.x1, s.f1);
-                    s.x1 = s.b - R * (s.b - s.a);
-                    next.push((k, false, s.x1));
+                if let Some((upper, x)) = s.narrow() {
+                    sc.batch_hz.push(x);
+                    sc.owners.push((k, upper));
                 }
             }
-            if next.is_empty() {
+            if sc.owners.is_empty() {
                 break;
             }
-            let xs: Vec<f64> = next.iter().map(|n| n.2).collect();
-            for (&(k, upper, _), f) in next.iter().zip(self.amplitude_ratios(&xs)) {
+            amplitude_ratios(&self.matrices, &mut self.four, &sc.batch_hz, &mut sc.batch);
+            for (&(k, upper), &f) in sc.owners.iter().zip(&sc.batch) {
                 if upper {
                     searches[k].f2 = f;
                 } else {
@@ -427,15 +430,53 @@ impl FrequencyResponse {
                 }
             }
         }
-        searches
-            .iter()
-            .map(|s| {
-                if s.f1 > s.f2 {
-                    Peak { frequency_hz: s.x1, amplitude: s.f1 }
-                } else {
-                    Peak { frequency_hz: s.x2, amplitude: s.f2 }
-                }
-            })
-            .collect()
+    }
+}
+
+/// A golden-section search for a maximum on `[a, b]` (Hz): its inner points `x1 < x2` and the
+/// amplitude ratios there.
+#[derive(Debug, Clone, Copy)]
+struct Golden {
+    a: f64,
+    b: f64,
+    x1: f64,
+    x2: f64,
+    f1: f64,
+    f2: f64,
+}
+
+impl Golden {
+    /// 1/φ, the golden section.
+    const R: f64 = 0.618_033_988_749_894_9;
+
+    /// The search on `[a, b]`, its inner points not yet evaluated.
+    fn new(a: f64, b: f64) -> Self {
+        Self { a, b, x1: b - Self::R * (b - a), x2: a + Self::R * (b - a), f1: 0.0, f2: 0.0 }
+    }
+
+    /// Narrows the bracket to the side of the larger value and returns the new point to
+    /// evaluate (true: the upper one, `x2`); None once the bracket is below `1e-7 (1 + |b|)` Hz.
+    fn narrow(&mut self) -> Option<(bool, f64)> {
+        if self.b - self.a <= 1e-7 * (1.0 + self.b.abs()) {
+            return None;
+        }
+        if self.f1 < self.f2 {
+            (self.a, self.x1, self.f1) = (self.x1, self.x2, self.f2);
+            self.x2 = self.a + Self::R * (self.b - self.a);
+            Some((true, self.x2))
+        } else {
+            (self.b, self.x2, self.f2) = (self.x2, self.x1, self.f1);
+            self.x1 = self.b - Self::R * (self.b - self.a);
+            Some((false, self.x1))
+        }
+    }
+
+    /// The better of the two inner points.
+    fn peak(&self) -> Peak {
+        if self.f1 > self.f2 {
+            Peak { frequency_hz: self.x1, amplitude: self.f1 }
+        } else {
+            Peak { frequency_hz: self.x2, amplitude: self.f2 }
+        }
     }
 }
