@@ -240,10 +240,10 @@ impl Matrices {
     }
 }
 
-/// Appends the amplitude ratios at `frequencies_hz` to `out`, four at a time; the retained
+/// Writes the amplitude ratios at `frequencies_hz` into `out` (as long), four at a time; the retained
 /// counts of one to three floors get loops of a size fixed at compile time.
 #[inline(always)]
-fn ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+fn ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut [f64]) {
     match m.retained {
         1 => ratios_at::<1>(m, work, frequencies_hz, out),
         2 => ratios_at::<2>(m, work, frequencies_hz, out),
@@ -254,15 +254,17 @@ fn ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mu
 
 /// [`ratios`] with `P` retained DOFs (0: as many as `m` has).
 #[inline(always)]
-fn ratios_at<const P: usize>(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+fn ratios_at<const P: usize>(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut [f64]) {
     let p = if P == 0 { m.retained } else { P };
     // For a size known here, the work space is a local array (in registers once unrolled).
     let mut local = ([Cx::default(); 9], [Cx::default(); 3]);
     let (a, b) = if P == 0 { (&mut work.a[..], &mut work.b[..]) } else { (&mut local.0[..P * P], &mut local.1[..P]) };
-    for chunk in frequencies_hz.chunks(F64x4::LANES) {
+    for (chunk, out) in frequencies_hz.chunks(F64x4::LANES).zip(out.chunks_mut(F64x4::LANES)) {
         let w = F64x4::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
         let amplitude = m.amplitude_with(w, a, b, p);
-        out.extend(chunk.iter().enumerate().map(|(l, &f)| if f == 0.0 { 1.0 } else { amplitude.lane(l) }));
+        for (l, (o, &f)) in out.iter_mut().zip(chunk).enumerate() {
+            *o = if f == 0.0 { 1.0 } else { amplitude.lane(l) };
+        }
     }
 }
 
@@ -271,7 +273,7 @@ fn ratios_at<const P: usize>(m: &Matrices, work: &mut Work<F64x4>, frequencies_h
 /// ([`crate::lanes::avx2`]), the loop's AVX2 copy runs: the same bits.
 fn amplitude_ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
     out.clear();
-    out.reserve(frequencies_hz.len());
+    out.resize(frequencies_hz.len(), 0.0);
     #[cfg(target_arch = "x86_64")]
     if crate::lanes::avx2() {
         // SAFETY: the CPU has AVX2, just checked.
@@ -284,7 +286,7 @@ fn amplitude_ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64]
 /// [`ratios`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn ratios_avx2(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+fn ratios_avx2(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut [f64]) {
     ratios(m, work, frequencies_hz, out)
 }
 
@@ -345,7 +347,7 @@ impl FrequencyResponse {
         sc.grid_hz.clear();
         for &(lo, hi) in bands {
             let step = (hi - lo) / grid as f64;
-            sc.grid_hz.extend((0..=grid).map(|i| lo + step * i as f64));
+            sc.grid_hz.extend((0..grid + 1).map(|i| lo + step * i as f64));
         }
         amplitude_ratios(&self.matrices, &mut self.four, &sc.grid_hz, &mut sc.grid);
         // Per band, its grid maxima, bracketed for the refinement (a NaN answers for the band).
