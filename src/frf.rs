@@ -164,17 +164,45 @@ pub struct FrequencyResponse {
 /// Buffers the peak searches reuse, so that their batches allocate nothing.
 #[derive(Debug, Clone, Default)]
 struct Scratch {
-    /// Every band's grid, Hz, and its amplitude ratios.
+    /// Every band's grid frequencies, Hz.
     grid_hz: Vec<f64>,
-    grid: Vec<f64>,
-    /// Per band, its grid maxima in `maxima` (a range) or the peak a NaN answers with.
+    /// The amplitude ratios there (-).
+    grid_ratio: Vec<f64>,
+    /// Per band, its grid maxima as a range of `maxima`, or the peak a NaN answers with.
     bands: Vec<Result<std::ops::Range<usize>, Peak>>,
+    /// The grid maxima of every band, as indices into its grid.
     maxima: Vec<usize>,
-    /// One batch of the golden-section searches: the searches' points, Hz, their ratios, and
-    /// per point its (search, upper point?).
+    /// One golden-section batch: the searches' next frequencies, Hz.
     batch_hz: Vec<f64>,
-    batch: Vec<f64>,
+    /// The amplitude ratios there (-).
+    batch_ratio: Vec<f64>,
+    /// Per point of the batch, its search and whether it is that search's upper point.
     owners: Vec<(usize, bool)>,
+}
+
+/// A band's grid: equal steps of `step_hz` from `lo_hz`.
+#[derive(Debug, Clone, Copy)]
+struct Grid {
+    lo_hz: f64,
+    step_hz: f64,
+}
+
+impl Grid {
+    /// `intervals` equal intervals over the band `(lo_hz, hi_hz)`.
+    fn new((lo_hz, hi_hz): (f64, f64), intervals: usize) -> Self {
+        Self { lo_hz, step_hz: (hi_hz - lo_hz) / intervals as f64 }
+    }
+
+    /// Frequency of grid point `i`, Hz.
+    fn at(self, i: usize) -> f64 {
+        self.lo_hz + self.step_hz * i as f64
+    }
+
+    /// The grid points either side of point `i`, within the band's `[lo_hz, hi_hz]`, Hz.
+    fn bracket(self, i: usize, hi_hz: f64) -> (f64, f64) {
+        let x = i as f64;
+        ((self.lo_hz + self.step_hz * (x - 1.0)).max(self.lo_hz), (self.lo_hz + self.step_hz * (x + 1.0)).min(hi_hz))
+    }
 }
 
 /// True when DOFs `i` and `j` of `s` are coupled by its mass, damping or stiffness.
@@ -240,10 +268,11 @@ impl Matrices {
     }
 }
 
-/// Writes the amplitude ratios at `frequencies_hz` into `out` (as long), four at a time; the retained
+/// Writes the amplitude ratios at `frequencies_hz` into `out` (as long as `frequencies_hz`), four at a time; the retained
 /// counts of one to three floors get loops of a size fixed at compile time.
 #[inline(always)]
 fn ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut [f64]) {
+    debug_assert_eq!(out.len(), frequencies_hz.len());
     match m.retained {
         1 => ratios_at::<1>(m, work, frequencies_hz, out),
         2 => ratios_at::<2>(m, work, frequencies_hz, out),
@@ -343,54 +372,51 @@ impl FrequencyResponse {
     /// [`FrequencyResponse::band_peak`] of every band `(lo_hz, hi_hz)` in `bands`, their grids
     /// and refinements evaluated together (each value the same as alone).
     pub fn band_peaks(&mut self, bands: &[(f64, f64)], grid: usize) -> Vec<Peak> {
-        let sc = &mut self.scratch;
-        sc.grid_hz.clear();
-        for &(lo, hi) in bands {
-            let step = (hi - lo) / grid as f64;
-            sc.grid_hz.extend((0..grid + 1).map(|i| lo + step * i as f64));
+        let scratch = &mut self.scratch;
+        scratch.grid_hz.clear();
+        for &band in bands {
+            let g = Grid::new(band, grid);
+            scratch.grid_hz.extend((0..=grid).map(|i| g.at(i)));
         }
-        amplitude_ratios(&self.matrices, &mut self.four, &sc.grid_hz, &mut sc.grid);
+        amplitude_ratios(&self.matrices, &mut self.four, &scratch.grid_hz, &mut scratch.grid_ratio);
         // Per band, its grid maxima, bracketed for the refinement (a NaN answers for the band).
         let mut searches = Vec::new();
-        sc.bands.clear();
-        sc.maxima.clear();
-        for (&(lo_hz, hi_hz), values) in bands.iter().zip(sc.grid.chunks(grid + 1)) {
-            let step = (hi_hz - lo_hz) / grid as f64;
+        scratch.bands.clear();
+        scratch.maxima.clear();
+        for (&band, values) in bands.iter().zip(scratch.grid_ratio.chunks(grid + 1)) {
+            let g = Grid::new(band, grid);
             if let Some(i) = values.iter().position(|v| v.is_nan()) {
-                sc.bands.push(Err(Peak { frequency_hz: lo_hz + step * i as f64, amplitude: f64::NAN }));
+                scratch.bands.push(Err(Peak { frequency_hz: g.at(i), amplitude: f64::NAN }));
                 continue;
             }
-            let first = sc.maxima.len();
-            sc.maxima.extend((0..=grid).filter(|&i| {
+            let first = scratch.maxima.len();
+            scratch.maxima.extend((0..=grid).filter(|&i| {
                 let left = if i == 0 { f64::NEG_INFINITY } else { values[i - 1] };
                 let right = if i == grid { f64::NEG_INFINITY } else { values[i + 1] };
                 values[i] >= left && values[i] >= right
             }));
-            searches.extend(sc.maxima[first..].iter().map(|&i| {
-                Golden::new((lo_hz + step * (i as f64 - 1.0)).max(lo_hz), (lo_hz + step * (i as f64 + 1.0)).min(hi_hz))
+            searches.extend(scratch.maxima[first..].iter().map(|&i| {
+                let (a, b) = g.bracket(i, band.1);
+                Golden::new(a, b)
             }));
-            sc.bands.push(Ok(first..sc.maxima.len()));
+            scratch.bands.push(Ok(first..scratch.maxima.len()));
         }
         self.golden_maxima(&mut searches);
-        let sc = &self.scratch;
+        let scratch = &self.scratch;
         let mut refined = searches.iter().map(Golden::peak);
         let mut peaks = Vec::with_capacity(bands.len());
-        for ((&(lo_hz, hi_hz), values), found) in bands.iter().zip(sc.grid.chunks(grid + 1)).zip(&sc.bands) {
+        for ((&band, values), found) in bands.iter().zip(scratch.grid_ratio.chunks(grid + 1)).zip(&scratch.bands) {
             let maxima = match found {
-                Ok(range) => &sc.maxima[range.clone()],
+                Ok(range) => &scratch.maxima[range.clone()],
                 Err(nan) => {
                     peaks.push(*nan);
                     continue;
                 }
             };
-            let step = (hi_hz - lo_hz) / grid as f64;
-            let mut best = Peak { frequency_hz: lo_hz, amplitude: f64::NEG_INFINITY };
+            let g = Grid::new(band, grid);
+            let mut best = Peak { frequency_hz: band.0, amplitude: f64::NEG_INFINITY };
             for (&i, p) in maxima.iter().zip(refined.by_ref()) {
-                let p = if p.amplitude >= values[i] {
-                    p
-                } else {
-                    Peak { frequency_hz: lo_hz + step * i as f64, amplitude: values[i] }
-                };
+                let p = if p.amplitude >= values[i] { p } else { Peak { frequency_hz: g.at(i), amplitude: values[i] } };
                 if p.amplitude > best.amplitude {
                     best = p;
                 }
@@ -404,27 +430,27 @@ impl FrequencyResponse {
     /// each iteration evaluates every unfinished search's next point in one batch of lanes, so
     /// each search takes the steps it would alone.
     fn golden_maxima(&mut self, searches: &mut [Golden]) {
-        let sc = &mut self.scratch;
-        sc.batch_hz.clear();
-        sc.batch_hz.extend(searches.iter().flat_map(|s| [s.x1, s.x2]));
-        amplitude_ratios(&self.matrices, &mut self.four, &sc.batch_hz, &mut sc.batch);
-        for (s, f) in searches.iter_mut().zip(sc.batch.chunks(2)) {
+        let scratch = &mut self.scratch;
+        scratch.batch_hz.clear();
+        scratch.batch_hz.extend(searches.iter().flat_map(|s| [s.x1, s.x2]));
+        amplitude_ratios(&self.matrices, &mut self.four, &scratch.batch_hz, &mut scratch.batch_ratio);
+        for (s, f) in searches.iter_mut().zip(scratch.batch_ratio.chunks(2)) {
             (s.f1, s.f2) = (f[0], f[1]);
         }
         loop {
-            sc.batch_hz.clear();
-            sc.owners.clear();
+            scratch.batch_hz.clear();
+            scratch.owners.clear();
             for (k, s) in searches.iter_mut().enumerate() {
                 if let Some((upper, x)) = s.narrow() {
-                    sc.batch_hz.push(x);
-                    sc.owners.push((k, upper));
+                    scratch.batch_hz.push(x);
+                    scratch.owners.push((k, upper));
                 }
             }
-            if sc.owners.is_empty() {
+            if scratch.owners.is_empty() {
                 break;
             }
-            amplitude_ratios(&self.matrices, &mut self.four, &sc.batch_hz, &mut sc.batch);
-            for (&(k, upper), &f) in sc.owners.iter().zip(&sc.batch) {
+            amplitude_ratios(&self.matrices, &mut self.four, &scratch.batch_hz, &mut scratch.batch_ratio);
+            for (&(k, upper), &f) in scratch.owners.iter().zip(&scratch.batch_ratio) {
                 if upper {
                     searches[k].f2 = f;
                 } else {
@@ -457,7 +483,7 @@ impl Golden {
     }
 
     /// Narrows the bracket to the side of the larger value and returns the new point to
-    /// evaluate (true: the upper one, `x2`); None once the bracket is below `1e-7 (1 + |b|)` Hz.
+    /// evaluate (true: the upper one, `x2`); None once the bracket is at most `1e-7 (1 + |b|)` Hz wide.
     fn narrow(&mut self) -> Option<(bool, f64)> {
         if self.b - self.a <= 1e-7 * (1.0 + self.b.abs()) {
             return None;
