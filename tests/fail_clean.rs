@@ -330,6 +330,34 @@ fn absurd_sizes_and_work_are_refused_before_any_work() {
     }
 }
 
+// A sweep's mass ratios are held to the limits `run` holds an absorber's to, and a range says
+// what is wrong with it; both before any work.
+#[test]
+fn bad_sweep_ranges_and_mass_ratios_are_refused_before_any_work() {
+    let cases: Vec<(&str, &str, Vec<&str>)> = vec![
+        ("heavy", "mu1 = [30.0]", vec!["[sweep] mu1: mass ratio = 30 is above 10"]),
+        ("light", "mu1 = [1e-300]", vec!["[sweep] mu1: mass ratio = 1e-300 is below 1e-6"]),
+        ("typo", "mu1 = { start = 0.1, stop = 0.2, count = 2, step = 1 }", vec!["unknown key `step` in a range"]),
+        ("one-of-two", "mu1 = { start = 0.1, stop = 0.2, count = 1 }", vec!["[sweep] mu1: count = 1 has no room"]),
+        ("negative", "mu1 = { start = 0.1, stop = 0.2, count = -3 }", vec!["count = -3 must be a whole number"]),
+        ("fraction", "mu1 = { start = 0.1, stop = 0.2, count = 2.5 }", vec!["expected i64"]),
+        ("no-count", "mu1 = { start = 0.1, stop = 0.2 }", vec!["the range has no `count`"]),
+        ("text", "mu1 = \"0.1\"", vec!["expected a list of values or { start, stop, count }"]),
+    ];
+    for (label, range, expected) in cases {
+        let (_dir, path) = setup(label, "[[records]]\nfile = \"kobe\"\n", &format!("[sweep]\n{range}\n"));
+        let out = path.parent().unwrap().join("out");
+        let (code, err) = seismic_within(&["sweep", s(&path), "--out", s(&out)], Duration::from_secs(60));
+        assert_clean_failure(code, &err, &expected);
+        assert!(!out.exists(), "{label}: output written");
+    }
+    // A range of one point with equal ends is one point.
+    let one = "[sweep]\nmu1 = { start = 0.12, stop = 0.12, count = 1 }\n";
+    let (_dir, path) = setup("one-point", "[[records]]\nfile = \"kobe\"\n", one);
+    let scenario = seismic::scenario::Scenario::load(&path).unwrap();
+    assert_eq!(scenario.sweep.ratios, vec![(0, vec![0.12])]);
+}
+
 #[test]
 fn absurd_absorbers_are_refused_naming_their_key() {
     let manual = |kind: &str, body: &str| {
@@ -944,4 +972,20 @@ fn scratch_folders_are_removed_when_the_test_ends() {
     assert!(path.join("out").join("x.csv").exists());
     drop(dir);
     assert!(!path.exists(), "{} left behind", path.display());
+}
+
+#[test]
+fn an_output_name_too_long_for_a_file_system_is_refused_and_the_folder_stays_usable() {
+    // Before any file is staged or the commit record written, so the next run here is not
+    // left to finish a commit it cannot.
+    let dir = common::scratch("long-output-name");
+    let out = dir.join("out");
+    let mut folder = seismic::output::OutputDir::open(&out, &[]).unwrap();
+    let long = format!("{}.csv", "x".repeat(300));
+    let err = folder.commit("run", vec![(long, b"1\n".to_vec())]).unwrap_err().to_string();
+    assert!(err.contains("the file name is 304 bytes, above the 255"), "{err}");
+    drop(folder);
+    let mut again = seismic::output::OutputDir::open(&out, &[]).unwrap();
+    again.commit("run", vec![("a.csv".into(), b"1\n".to_vec())]).unwrap();
+    assert_eq!(std::fs::read_to_string(out.join("a.csv")).unwrap(), "1\n");
 }

@@ -51,6 +51,7 @@ fn a_sweep_row_equals_a_single_run_of_its_point() {
     let s = small();
     let rows = run_in_pool(2, &s, None);
     assert_eq!(rows.len(), 4 * 2 * 2);
+    let mut checked_drift = false;
     for row in rows.iter().filter(|r| r.mu1 == Some(0.24) || r.mu2 == Some(0.104)) {
         let mut single = s.clone();
         single.absorbers[0].mass = MassSpec::Ratio(row.mu1.unwrap());
@@ -61,7 +62,12 @@ fn a_sweep_row_equals_a_single_run_of_its_point() {
         let rec = report.records.iter().find(|r| r.name == row.record).unwrap();
         assert_eq!(row.j1, Some(rec.performance.j1), "{row:?}");
         assert_eq!(row.peak_response_m, Some(rec.controlled.response_m()));
+        // The drift warnings too, the building's without the absorbers among them.
+        let drift: Vec<&String> = rec.warnings.iter().filter(|w| w.contains("inter-storey drift")).collect();
+        assert!(drift.iter().all(|w| row.warnings.contains(w.as_str())), "{drift:?} against {}", row.warnings);
+        checked_drift |= drift.iter().any(|w| w.contains("without the absorbers"));
     }
+    assert!(checked_drift, "no point drifted past the elastic range without its absorbers");
 }
 
 #[test]
@@ -134,7 +140,7 @@ fn the_cli_writes_tables_and_plots_and_fails_when_rows_fail() {
     let scenario = dir.join("s.toml");
     std::fs::write(
         &scenario,
-        SMALL.replace("designs = [\"fixed-points\", \"ga\"]", "designs = [\"fixed-points\"]\nscales = [1.0, 0.5]"),
+        SMALL.replace("designs = [\"fixed-points\", \"ga\"]", "designs = [\"fixed-points\"]\nscales = [1.0, 1e-5]"),
     )
     .unwrap();
     let bin = env!("CARGO_BIN_EXE_seismic");
@@ -146,7 +152,8 @@ fn the_cli_writes_tables_and_plots_and_fails_when_rows_fail() {
         "j1_table.csv",
         "sweep.json",
         "j1_mu1_kobe_scale1.svg",
-        "j1_mu2_elcentro_scale0.5.svg",
+        // A scale's files are named as it is written short (not 0.00001).
+        "j1_mu2_elcentro_scale1e-5.svg",
         "j1_scale_kobe.svg",
         "j1_pivot_kobe_fixed-points_scale1.csv",
     ] {

@@ -29,9 +29,12 @@ pub struct J1Evaluator<'a> {
     records: &'a [GroundMotion],
     analysis: &'a AnalysisSettings,
     storey_height_m: Option<f64>,
-    /// The uncontrolled peak by (record, step count), m, each behind its own lock.
-    uncontrolled: Mutex<HashMap<(usize, usize), Arc<Mutex<Option<f64>>>>>,
+    /// The uncontrolled peaks by (record, step count), each behind its own lock.
+    uncontrolled: Mutex<HashMap<(usize, usize), UncontrolledSlot>>,
 }
+
+/// The bare building's peaks under one record at one step count, once computed.
+type UncontrolledSlot = Arc<Mutex<Option<Arc<Peaks>>>>;
 
 impl<'a> J1Evaluator<'a> {
     /// An evaluator for the bare building `bare` (storeys `storey_height_m` high, where known)
@@ -45,30 +48,31 @@ impl<'a> J1Evaluator<'a> {
         Self { bare, records, analysis, storey_height_m, uncontrolled: Mutex::new(HashMap::new()) }
     }
 
-    /// Peak response-floor displacement of the bare building under record `i` at `n` steps per
-    /// interval, m; an error when it is zero (J1 would be undefined).
+    /// Peaks of the bare building under record `i` at `n` steps per interval; an error when
+    /// its response-floor peak is zero (J1 would be undefined).
     /// Computed once per (record, step count): a thread that asks while another computes it
     /// waits for that one (an error is not kept: each asker gets its own).
-    fn uncontrolled_peak(&self, i: usize, n: usize) -> Result<f64> {
+    fn uncontrolled_peaks(&self, i: usize, n: usize) -> Result<Arc<Peaks>> {
         let slot = self.uncontrolled.lock().unwrap_or_else(|e| e.into_inner()).entry((i, n)).or_default().clone();
-        let mut peak = slot.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(p) = *peak {
-            return Ok(p);
+        let mut peaks = slot.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(p) = &*peaks {
+            return Ok(p.clone());
         }
         let a = self.analysis;
         let mut rec = ResponseRecorder::new(Layout::of(self.bare, a.response_floor), self.bare.dof_count(), None);
         simulate(self.bare, &self.records[i], n, a, &mut rec)?;
-        let p = nonzero_response(rec.finish().0.response_m(), self.records[i].name())?;
-        *peak = Some(p);
+        let p = Arc::new(rec.finish().0);
+        nonzero_response(p.response_m(), self.records[i].name())?;
+        *peaks = Some(p.clone());
         Ok(p)
     }
 
-    /// Controlled peaks and the uncontrolled peak under record `i` at `n` steps per interval.
-    fn analyse(&self, structure: &Structure, i: usize, n: usize) -> Result<(Peaks, f64)> {
+    /// Controlled and uncontrolled peaks under record `i` at `n` steps per interval.
+    fn analyse(&self, structure: &Structure, i: usize, n: usize) -> Result<(Peaks, Arc<Peaks>)> {
         let a = self.analysis;
         let mut rec = ResponseRecorder::new(Layout::of(structure, a.response_floor), structure.dof_count(), None);
         simulate(structure, &self.records[i], n, a, &mut rec)?;
-        Ok((rec.finish().0, self.uncontrolled_peak(i, n)?))
+        Ok((rec.finish().0, self.uncontrolled_peaks(i, n)?))
     }
 
     /// J1 and peaks of `absorbers` under record `i`, at the step the scenario's accuracy
@@ -90,17 +94,22 @@ impl<'a> J1Evaluator<'a> {
         let a = self.analysis;
         let control = step_control(structure, self.records[i].dt_s(), a);
         let analyse = |n: usize| match known.get(&n) {
-            Some(p) => Ok((p.clone(), self.uncontrolled_peak(i, n)?)),
+            Some(p) => Ok((p.clone(), self.uncontrolled_peaks(i, n)?)),
             None => self.analyse(structure, i, n),
         };
-        let c = converge(control, analyse, |(p, u)| [p.response_m() / u, p.response_m(), *u])?;
-        let (peaks, peak_uncontrolled_m) = &c.result;
+        let c = converge(control, analyse, |(p, u)| [p.response_m() / u.response_m(), p.response_m(), u.response_m()])?;
+        let (peaks, uncontrolled) = &c.result;
         let mut warnings = c.warnings.clone();
-        warnings.extend(crate::plausibility::response_warnings(peaks, None, self.storey_height_m, absorbers));
+        warnings.extend(crate::plausibility::response_warnings(
+            peaks,
+            Some(uncontrolled),
+            self.storey_height_m,
+            absorbers,
+        ));
         Ok(Sample {
-            j1: peaks.response_m() / peak_uncontrolled_m,
+            j1: peaks.response_m() / uncontrolled.response_m(),
             peak_m: peaks.response_m(),
-            peak_uncontrolled_m: *peak_uncontrolled_m,
+            peak_uncontrolled_m: uncontrolled.response_m(),
             max_stroke: absorbers.first().and_then(|a| peaks.max_stroke(a.stroke_measure().key)),
             j1_error_estimate: c.error_estimate,
             warnings,
@@ -161,7 +170,7 @@ impl<'a> J1Evaluator<'a> {
         let structure = self.bare.with_absorbers(absorbers.to_vec(), a.equations)?;
         let n = substeps(&structure, self.records[i].dt_s(), a.step_s);
         let (peaks, unc) = self.analyse(&structure, i, n)?;
-        Ok(peaks.response_m() / unc)
+        Ok(peaks.response_m() / unc.response_m())
     }
 
     /// Mean J1 over the records; NaN where any run fails. Summed in record order, so the mean

@@ -22,6 +22,9 @@ use crate::error::{Error, Result};
 pub const LOCK_FILE: &str = ".seismic.lock";
 /// Prefix of the temporary files a commit stages.
 const TEMP_PREFIX: &str = ".seismic-tmp-";
+/// Longest file name written, bytes (NAME_MAX of Linux, macOS and Windows file systems).
+const FILE_NAME_LIMIT_BYTES: usize = 255;
+
 /// The commit record of a set being renamed into place.
 const COMMIT_FILE: &str = ".seismic-commit.json";
 
@@ -120,9 +123,16 @@ impl OutputDir {
         Ok(new.iter().map(|n| self.dir.join(n)).collect())
     }
 
-    /// Refuses a destination that is a folder or a file this run reads.
+    /// Refuses a name no file system takes, and a destination that is a folder or a file this
+    /// run reads.
     fn check_destination(&self, name: &str) -> Result<()> {
         let path = self.dir.join(name);
+        if name.len() > FILE_NAME_LIMIT_BYTES {
+            return Err(Error::output_message(
+                &path,
+                format!("the file name is {} bytes, above the {FILE_NAME_LIMIT_BYTES} a file system takes", name.len()),
+            ));
+        }
         let Ok(meta) = std::fs::symlink_metadata(&path) else { return Ok(()) };
         if meta.is_dir() {
             return Err(Error::output_message(
@@ -163,7 +173,12 @@ impl OutputDir {
     fn recover(&self) -> Result<()> {
         if let Ok(bytes) = std::fs::read(self.dir.join(COMMIT_FILE)) {
             match serde_json::from_slice::<CommitRecord>(&bytes) {
-                Ok(record) => self.apply(&record)?,
+                Ok(record) => self.apply(&record).map_err(|e| {
+                    Error::output_message(
+                        self.dir.join(COMMIT_FILE),
+                        format!("the last run here stopped while writing its files, and they cannot be put in place ({e}); move the folder aside or use another --out"),
+                    )
+                })?,
                 Err(_) => {
                     let _ = std::fs::remove_file(self.dir.join(COMMIT_FILE));
                 }

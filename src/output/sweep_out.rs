@@ -133,9 +133,11 @@ pub fn read_shard(dir: &Path, fingerprint: &str, columns: &SweepColumns) -> Resu
     Ok(rows)
 }
 
+/// `_scale<s>` in the names of one scale's files when the sweep has several, `s` as
+/// [`crate::numbers::show`] writes it (`1e-250`, not 250 digits: a file name stays short).
 fn scale_suffix(scenario: &Scenario, scale: f64) -> String {
     if scenario.sweep.scales.len() > 1 {
-        format!("_scale{scale}")
+        format!("_scale{}", crate::numbers::show(scale))
     } else {
         String::new()
     }

@@ -80,14 +80,7 @@ pub(crate) fn absorber(
         (Some(_), Some(_), None) => return Err("give mass_ratio or mass_kg, not both".into()),
         (Some(mu), None, None) => {
             positive("mass_ratio", mu)?;
-            if mu > MAX_MASS_RATIO {
-                return Err(format!("mass_ratio = {} is above {MAX_MASS_RATIO}: an absorber heavier than the building is not a vibration absorber", crate::numbers::show(mu)));
-            }
-            if mu < MIN_ABSORBER_MASS_FRACTION {
-                return Err(format!(
-                    "mass_ratio = {} is below {MIN_ABSORBER_MASS_FRACTION:e}: so light an absorber does nothing measurable and leaves the mass matrix singular", crate::numbers::show(mu)
-                ));
-            }
+            check_mass_ratio("mass_ratio", mu)?;
             if mode.is_none() {
                 return Err("mass_ratio needs the target mode (mode = 1, 2, ...)".into());
             }
@@ -119,4 +112,21 @@ pub(crate) fn mass_in_kg(key: &str, m: f64, building_mass_kg: f64) -> std::resul
         ));
     }
     Ok(MassSpec::Kilograms(m))
+}
+
+/// Refuses a mass ratio (given as `key`) outside what a vibration absorber can be: above
+/// [`MAX_MASS_RATIO`] or below [`MIN_ABSORBER_MASS_FRACTION`].
+pub(crate) fn check_mass_ratio(key: &str, mu: f64) -> std::result::Result<(), String> {
+    if mu > MAX_MASS_RATIO {
+        return Err(format!(
+            "{key} = {} is above {MAX_MASS_RATIO}: an absorber heavier than the building is not a vibration absorber",
+            crate::numbers::show(mu)
+        ));
+    }
+    if mu < MIN_ABSORBER_MASS_FRACTION {
+        return Err(format!(
+            "{key} = {} is below {MIN_ABSORBER_MASS_FRACTION:e}: so light an absorber does nothing measurable and leaves the mass matrix singular", crate::numbers::show(mu)
+        ));
+    }
+    Ok(())
 }

@@ -14,11 +14,65 @@ pub(crate) struct RawSweep {
 }
 
 /// A list of values, or `{ start, stop, count }` evenly spaced (both ends included).
-#[derive(Debug, Deserialize)]
-#[serde(untagged)]
+#[derive(Debug)]
 pub(crate) enum RawRange {
     List(Vec<f64>),
     Span { start: f64, stop: f64, count: usize },
+}
+
+/// Reads a range with a message that says what is wrong with it (serde's untagged enums say
+/// only that nothing matched).
+impl<'de> Deserialize<'de> for RawRange {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_any(RangeVisitor)
+    }
+}
+
+struct RangeVisitor;
+
+impl<'de> serde::de::Visitor<'de> for RangeVisitor {
+    type Value = RawRange;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a list of values or { start, stop, count }")
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<RawRange, A::Error> {
+        let mut values = Vec::new();
+        while let Some(v) = seq.next_element::<f64>()? {
+            values.push(v);
+        }
+        Ok(RawRange::List(values))
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> std::result::Result<RawRange, A::Error> {
+        use serde::de::Error as _;
+        let (mut start, mut stop, mut count) = (None, None, None);
+        while let Some(key) = map.next_key::<String>()? {
+            match key.as_str() {
+                "start" => start = Some(map.next_value::<f64>()?),
+                "stop" => stop = Some(map.next_value::<f64>()?),
+                "count" => {
+                    let n = map.next_value::<i64>()?;
+                    count = Some(usize::try_from(n).map_err(|_| {
+                        A::Error::custom(format!("count = {n} must be a whole number of points, 1 or more"))
+                    })?);
+                }
+                other => {
+                    return Err(A::Error::custom(format!(
+                        "unknown key `{other}` in a range: a range is {{ start, stop, count }}"
+                    )))
+                }
+            }
+        }
+        let missing =
+            |k: &str| A::Error::custom(format!("the range has no `{k}`: a range is {{ start, stop, count }}"));
+        Ok(RawRange::Span {
+            start: start.ok_or_else(|| missing("start"))?,
+            stop: stop.ok_or_else(|| missing("stop"))?,
+            count: count.ok_or_else(|| missing("count"))?,
+        })
+    }
 }
 
 /// How the mass ratios of a sweep are combined.
@@ -54,6 +108,11 @@ pub(crate) fn range_values(key: &str, r: RawRange) -> std::result::Result<Vec<f6
             if count > MAX_SWEEP_POINTS {
                 return Err(format!("{key}: count = {count} is above the limit of {MAX_SWEEP_POINTS} points"));
             }
+            if count == 1 && stop != start {
+                return Err(format!(
+                    "{key}: count = 1 has no room for both ends (start = {start}, stop = {stop}): give count = 2 or more, or a list"
+                ));
+            }
             if count == 1 {
                 vec![start]
             } else {
@@ -72,6 +131,9 @@ pub(crate) fn range_values(key: &str, r: RawRange) -> std::result::Result<Vec<f6
     no_duplicates(key, &values)?;
     if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
         return Err(format!("{key}: mass ratio {v} must be positive"));
+    }
+    for &mu in &values {
+        super::absorbers::check_mass_ratio(&format!("{key}: mass ratio"), mu)?;
     }
     Ok(values)
 }
