@@ -337,7 +337,10 @@ pub fn sweep_with(
         let label = scenario.sweep.designs[d].label();
         let rows: Vec<SweepRow> =
             hooks.done.iter().filter(|r| r.point == p.index && r.design == label).cloned().collect();
-        (rows.len() == expected_rows).then_some(rows)
+        // A row whose record or source is not this sweep's (a journal edited or damaged by hand:
+        // its last field cut) is not taken; the job runs again.
+        let ours = |r: &SweepRow| names.iter().position(|n| *n == r.record).is_some_and(|i| sources[i] == r.source);
+        (rows.len() == expected_rows && rows.iter().all(ours)).then_some(rows)
     };
     let done = std::sync::atomic::AtomicUsize::new(0);
     let total = jobs.len();

@@ -279,3 +279,19 @@ fn two_runs_cannot_share_an_output_folder() {
     let st = Command::new(bin).args(["run", "scenarios/kobe.toml", "--out", dir.to_str().unwrap()]).output().unwrap();
     assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
 }
+
+#[test]
+fn a_journal_row_not_of_this_sweep_is_run_again() {
+    // A row whose last field (the record's source) was cut, as by a hand edit of the journal,
+    // is not taken: its job runs again and the table equals a fresh run's.
+    let mut s = small();
+    s.sweep.designs = vec![TuningName::FixedPoints];
+    let fresh = run_in_pool(2, &s, None);
+    let mut done = fresh.clone();
+    done[0].source.truncate(5);
+    done[0].j1 = Some(123.0);
+    let records = app::load_records(&s).unwrap();
+    let hooks = sweep::SweepHooks { done, finished: &|_| {}, progress: &quiet };
+    let rows = sweep::sweep_with(&s, &records, None, hooks).unwrap();
+    assert_eq!(rows, fresh);
+}
