@@ -297,6 +297,18 @@ pub fn check_sweep(scenario: &Scenario, records: &[GroundMotion]) -> Result<()> 
         .map_err(|e| in_scenario(scenario, e))
 }
 
+/// The `source` column of the rows of record `g` (given by `spec`): where it comes from, its
+/// format, station and component.
+pub fn row_source(spec: &crate::scenario::RecordSpec, g: &GroundMotion) -> String {
+    let m = g.meta();
+    let mut label = format!("{} [{}", crate::app::source_label(spec), m.format);
+    for part in [&m.station, &m.component].into_iter().flatten() {
+        label.push_str(&format!(", {part}"));
+    }
+    label.push(']');
+    label
+}
+
 /// Runs the scenario's sweep (or one shard of it) on records read by
 /// [`crate::app::load_records`]. Rows come in point, design, scale, record order; the jobs
 /// (point, design) already in `hooks.done` are taken from there.
@@ -314,20 +326,7 @@ pub fn sweep_with(
     let evaluators: Vec<(f64, J1Evaluator)> =
         scaled.iter().map(|(s, recs)| (*s, J1Evaluator::new(&bare, recs, a, scenario.storey_height_m))).collect();
     let names: Vec<String> = scenario.records.iter().map(|r| r.name.clone()).collect();
-    let sources: Vec<String> = scenario
-        .records
-        .iter()
-        .zip(records)
-        .map(|(spec, g)| {
-            let m = g.meta();
-            let mut label = format!("{} [{}", crate::app::source_label(spec), m.format);
-            for part in [&m.station, &m.component].into_iter().flatten() {
-                label.push_str(&format!(", {part}"));
-            }
-            label.push(']');
-            label
-        })
-        .collect();
+    let sources: Vec<String> = scenario.records.iter().zip(records).map(|(spec, g)| row_source(spec, g)).collect();
     let selected: Vec<SweepPoint> =
         points(scenario).into_iter().filter(|p| shard.is_none_or(|s| p.index % s.count == s.index - 1)).collect();
     let jobs: Vec<(&SweepPoint, usize)> =

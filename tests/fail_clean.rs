@@ -136,7 +136,7 @@ fn a_journal_is_resumed_only_for_the_same_records() {
             status: "ok".into(),
             j1_error_estimate: None,
             warnings: String::new(),
-            source: String::new(),
+            source: seismic::sweep::row_source(&scenario.records[0], &records[0]),
         };
         journal.append(&[marked]).unwrap();
     };

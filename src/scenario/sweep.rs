@@ -28,6 +28,7 @@ impl<'de> Deserialize<'de> for RawRange {
     }
 }
 
+/// What reads a [`RawRange`] from either form.
 struct RangeVisitor;
 
 impl<'de> serde::de::Visitor<'de> for RangeVisitor {
