@@ -268,8 +268,9 @@ impl Matrices {
     }
 }
 
-/// Writes the amplitude ratios at `frequencies_hz` into `out` (as long as `frequencies_hz`), four at a time; the retained
-/// counts of one to three floors get loops of a size fixed at compile time.
+/// Writes the amplitude ratios at `frequencies_hz` into `out` (as long as `frequencies_hz`),
+/// four at a time; the retained counts of one to three floors get loops of a size fixed at
+/// compile time.
 #[inline(always)]
 fn ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut [f64]) {
     debug_assert_eq!(out.len(), frequencies_hz.len());

@@ -989,3 +989,22 @@ fn an_output_name_too_long_for_a_file_system_is_refused_and_the_folder_stays_usa
     again.commit("run", vec![("a.csv".into(), b"1\n".to_vec())]).unwrap();
     assert_eq!(std::fs::read_to_string(out.join("a.csv")).unwrap(), "1\n");
 }
+
+#[test]
+fn a_commit_left_that_cannot_be_finished_is_named_with_what_to_do() {
+    // A record of an interrupted commit whose rename no file system takes (as a 270-byte scale
+    // label once made): the next run says what stopped it and what to do, not only the OS error.
+    let dir = common::scratch("unfinishable-commit");
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join(".seismic-tmp-staged"), "1\n").unwrap();
+    let record = serde_json::json!({
+        "command": "sweep",
+        "renames": [[".seismic-tmp-staged", format!("{}.csv", "x".repeat(300))]],
+        "stale": [],
+    });
+    std::fs::write(out.join(".seismic-commit.json"), record.to_string()).unwrap();
+    let err = seismic::output::OutputDir::open(&out, &[]).unwrap_err().to_string();
+    assert!(err.contains(".seismic-commit.json"), "{err}");
+    assert!(err.contains("stopped while writing its files") && err.contains("use another --out"), "{err}");
+}

@@ -320,7 +320,7 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     step_either(model, settings, excitation, substeps, recorder)
 }
 
-/// [`step_through`] compiled for AVX2.
+/// [`step_either`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
