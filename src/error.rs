@@ -37,6 +37,10 @@ pub enum Error {
         #[source]
         source: crate::solver::IntegrationError,
     },
+    /// The job was asked to stop ([`crate::interrupt`], Ctrl-C) before its results were
+    /// complete; nothing of it was written.
+    #[error("interrupted before the results were complete: nothing was written")]
+    Interrupted,
     /// An output file could not be written.
     #[error("{path}: {message}")]
     Output {

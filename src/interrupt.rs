@@ -1,9 +1,11 @@
-//! A request to stop the analyses of one job (Ctrl-C in the Python module). A job installs its
-//! own flag on every thread that works for it ([`install`]: its thread and its thread pool's);
-//! the integrators check the flag of the thread they run on every [`CHECK_EVERY`] steps and
-//! fail with [`IntegrationError::Interrupted`](crate::solver::IntegrationError::Interrupted);
-//! the optimisers stop their generations and the spectra their periods (results the job then
-//! discards). Threads without a flag (the command line, tests) are never interrupted.
+//! A request to stop the analyses of one job (Ctrl-C, in the command line and in the Python
+//! module). A job installs its own flag on every thread that works for it ([`install`]: its
+//! thread and its thread pool's); the integrators check the flag of the thread they run on every
+//! [`CHECK_EVERY`] steps and fail with
+//! [`IntegrationError::Interrupted`](crate::solver::IntegrationError::Interrupted); the
+//! optimisers stop their generations and the spectra their periods. Such cut-short results are
+//! never written: [`OutputDir::commit`](crate::output::OutputDir::commit) and a sweep's journal
+//! refuse them. Threads without a flag (tests) are never interrupted.
 
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicBool, Ordering};

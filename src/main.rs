@@ -4,15 +4,30 @@ mod cli;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use clap::Parser;
 use seismic::output::OutputDir;
 use seismic::scenario::{RecordSource, Scenario};
 
+/// Exit status after Ctrl-C (128 + SIGINT, as shells report a process the signal ended).
+const INTERRUPTED_EXIT: u8 = 130;
+
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
+    let stop = stop_on_ctrl_c();
+    let resumable = matches!(args.command, cli::Command::Sweep { .. });
     match execute(args.command) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(_) if stop.load(Ordering::Relaxed) => {
+            let kept =
+                if resumable { "; the rows finished so far are kept: the same command resumes from them" } else { "" };
+            eprintln!(
+                "seismic: interrupted (Ctrl-C) before everything asked for was computed: nothing was written{kept}"
+            );
+            ExitCode::from(INTERRUPTED_EXIT)
+        }
         Err(e) => {
             // One line, whatever the message holds (a path with a line break). The library's
             // messages already carry their causes' text, so only the outermost is printed.
@@ -20,6 +35,35 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// Makes Ctrl-C a stop request ([`seismic::interrupt`]) of this process's analyses, on this
+/// thread and on Rayon's threads: they end within a few steps and their results are not
+/// written. A second Ctrl-C quits at once (a half-written set is finished or removed by the
+/// next run, as after a kill). Returns the flag.
+fn stop_on_ctrl_c() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let seen = Arc::clone(&flag);
+    let handler = ctrlc::set_handler(move || {
+        if seen.swap(true, Ordering::Relaxed) {
+            std::process::exit(INTERRUPTED_EXIT.into());
+        }
+        eprintln!("\nseismic: stopping (Ctrl-C): the analyses end within a few steps; Ctrl-C again quits at once");
+    });
+    if let Err(e) = handler {
+        eprintln!("seismic: warning: Ctrl-C will end the process without cleaning up ({e})");
+    }
+    seismic::interrupt::install(Arc::clone(&flag));
+    let workers = Arc::clone(&flag);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .start_handler(move |_| seismic::interrupt::install(Arc::clone(&workers)))
+        .build_global();
+    if let Err(e) = pool {
+        eprintln!(
+            "seismic: warning: the analysis threads cannot watch for Ctrl-C ({e}): a second Ctrl-C ends the process"
+        );
+    }
+    flag
 }
 
 fn execute(command: cli::Command) -> anyhow::Result<()> {

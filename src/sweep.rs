@@ -352,12 +352,16 @@ pub fn sweep_with(
             let todo: Vec<(&SweepPoint, usize)> =
                 chunk.iter().copied().filter(|&(p, d)| previous(p, d).is_none()).collect();
             let mut computed = run_jobs(scenario, &todo, &evaluators, &names, &sources).into_iter();
+            // A chunk that ran while a stop was asked for may hold rows cut short: never journalled.
+            let whole = !crate::interrupt::requested();
             chunk
                 .iter()
                 .map(|&(p, d)| {
                     let rows = previous(p, d).unwrap_or_else(|| {
                         let rows = computed.next().expect("one computed job per job to do");
-                        (hooks.finished)(&rows);
+                        if whole {
+                            (hooks.finished)(&rows);
+                        }
                         rows
                     });
                     (hooks.progress)(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1, total);
@@ -366,6 +370,9 @@ pub fn sweep_with(
                 .collect()
         })
         .collect();
+    if crate::interrupt::requested() {
+        return Err(Error::Interrupted);
+    }
     Ok(rows.into_iter().flatten().flatten().collect())
 }
 

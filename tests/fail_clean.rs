@@ -991,6 +991,21 @@ fn an_output_name_too_long_for_a_file_system_is_refused_and_the_folder_stays_usa
 }
 
 #[test]
+fn results_of_a_job_asked_to_stop_are_not_written() {
+    // A GA stopped mid-way returns its best so far, a spectrum NaN periods: whatever a job
+    // computed once Ctrl-C was asked for, the commit refuses it and the folder stays as it was.
+    let dir = common::scratch("stopped-commit");
+    let out = dir.join("out");
+    let mut folder = seismic::output::OutputDir::open(&out, &[]).unwrap();
+    seismic::interrupt::install(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true)));
+    let err = folder.commit("run", vec![("a.csv".into(), b"1\n".to_vec())]).unwrap_err();
+    assert!(matches!(err, seismic::Error::Interrupted), "{err}");
+    drop(folder);
+    let left: Vec<_> = std::fs::read_dir(&out).map(|d| d.map(|e| e.unwrap().file_name()).collect()).unwrap_or_default();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
 fn a_commit_left_that_cannot_be_finished_is_named_with_what_to_do() {
     // A record of an interrupted commit whose rename no file system takes (as a 270-byte scale
     // label once made): the next run says what stopped it and what to do, not only the OS error.

@@ -217,48 +217,105 @@ fn a_grid_sweep_covers_the_product_and_draws_heat_maps() {
 }
 
 #[test]
-fn an_interrupted_sweep_resumes_without_losing_rows() {
-    let dir = common::scratch("resume");
+fn a_sweep_asked_to_stop_journals_nothing_and_fails() {
+    let s = small();
+    seismic::interrupt::install(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true)));
+    let journalled = std::sync::atomic::AtomicUsize::new(0);
+    let finished = |rows: &[SweepRow]| {
+        journalled.fetch_add(rows.len(), std::sync::atomic::Ordering::Relaxed);
+    };
+    let records = app::load_records(&s).unwrap();
+    // Run on this thread only, where the stop request is installed.
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).use_current_thread().build().unwrap();
+    let hooks = sweep::SweepHooks { done: Vec::new(), finished: &finished, progress: &quiet };
+    let result = pool.install(|| sweep::sweep_with(&s, &records, None, hooks));
+    assert!(matches!(result, Err(seismic::Error::Interrupted)), "{:?}", result.map(|r| r.len()));
+    assert_eq!(journalled.into_inner(), 0);
+}
+
+/// Starts `seismic sweep` of `text` in `dir` (scenario `s.toml`, folder `out`) and waits until
+/// its journal holds more than `rows` rows; returns the running child, the scenario and the folder.
+fn sweep_until_journalled(dir: &Path, text: &str, rows: usize) -> (std::process::Child, String, std::path::PathBuf) {
     let scenario = dir.join("s.toml");
-    let long = SMALL
-        .replace("mu1 = [0.12, 0.24]", "mu1 = { start = 0.12, stop = 0.48, count = 24 }")
-        .replace("designs = [\"fixed-points\", \"ga\"]", "designs = [\"ga\"]");
-    std::fs::write(&scenario, &long).unwrap();
-    let bin = env!("CARGO_BIN_EXE_seismic");
+    std::fs::write(&scenario, text).unwrap();
     let out = dir.join("out");
-    let mut child = Command::new(bin)
+    let child = Command::new(env!("CARGO_BIN_EXE_seismic"))
         .args(["sweep", scenario.to_str().unwrap(), "--out", out.to_str().unwrap()])
         .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
     let journal = out.join(".sweep_journal.csv");
     let start = std::time::Instant::now();
-    loop {
-        let lines = std::fs::read_to_string(&journal).map(|t| t.lines().count()).unwrap_or(0);
-        if lines > 4 || start.elapsed().as_secs() > 60 {
-            break;
-        }
+    while std::fs::read_to_string(&journal).map(|t| t.lines().count()).unwrap_or(0) <= rows + 1
+        && start.elapsed().as_secs() < 60
+    {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
+    (child, scenario.to_str().unwrap().to_string(), out)
+}
+
+/// Runs the sweep of `scenario` again into `out`, which holds an interrupted run's journal:
+/// it resumes, and its table is byte for byte a fresh run's.
+fn assert_resumes_to_a_fresh_table(dir: &Path, scenario: &str, out: &Path) {
+    let bin = env!("CARGO_BIN_EXE_seismic");
+    let resumed = Command::new(bin).args(["sweep", scenario, "--out", out.to_str().unwrap()]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&resumed.stderr);
+    assert!(resumed.status.success(), "{stderr}");
+    assert!(stderr.contains("resuming from"), "{stderr}");
+    assert!(!out.join(".sweep_journal.csv").exists() && !out.join(".seismic.lock").exists());
+    let fresh = dir.join("fresh");
+    let st = Command::new(bin).args(["sweep", scenario, "--out", fresh.to_str().unwrap()]).output().unwrap();
+    assert!(st.status.success());
+    assert_eq!(std::fs::read(out.join("j1_table.csv")).unwrap(), std::fs::read(fresh.join("j1_table.csv")).unwrap());
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_without_losing_rows() {
+    let dir = common::scratch("resume");
+    let long = SMALL
+        .replace("mu1 = [0.12, 0.24]", "mu1 = { start = 0.12, stop = 0.48, count = 24 }")
+        .replace("designs = [\"fixed-points\", \"ga\"]", "designs = [\"ga\"]");
+    let (mut child, scenario, out) = sweep_until_journalled(&dir, &long, 3);
     child.kill().unwrap(); // SIGKILL: no chance to clean up
     child.wait().unwrap();
-    let kept = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
+    let kept = std::fs::read_to_string(out.join(".sweep_journal.csv")).unwrap().lines().count() - 1;
     assert!(kept >= 4, "{kept} rows kept");
     assert!(!out.join("j1_table.csv").exists(), "the run was cut before its outputs");
     // The stale lock of the killed run is taken over; the finished rows are not recomputed.
-    let resumed =
-        Command::new(bin).args(["sweep", scenario.to_str().unwrap(), "--out", out.to_str().unwrap()]).output().unwrap();
-    assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
-    let stderr = String::from_utf8_lossy(&resumed.stderr);
-    assert!(stderr.contains("resuming from"), "{stderr}");
-    assert!(!journal.exists() && !out.join(".seismic.lock").exists());
-    let fresh = dir.join("fresh");
-    let st = Command::new(bin)
-        .args(["sweep", scenario.to_str().unwrap(), "--out", fresh.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(st.status.success());
-    assert_eq!(std::fs::read(out.join("j1_table.csv")).unwrap(), std::fs::read(fresh.join("j1_table.csv")).unwrap());
+    assert_resumes_to_a_fresh_table(&dir, &scenario, &out);
+}
+
+/// Ctrl-C (SIGINT) mid-sweep: the analyses stop, the chunks they were in are not journalled
+/// (their rows would hold "interrupted" failures), nothing is written, the lock is released,
+/// the exit status is 130 with one line saying so, and the same command resumes to the table
+/// of a fresh run.
+#[cfg(unix)]
+#[test]
+fn a_sweep_stopped_by_ctrl_c_writes_nothing_says_so_and_resumes() {
+    let dir = common::scratch("ctrl_c");
+    // 512 jobs of one record, 16 chunks of 32: the first chunks' rows come long before the end.
+    let long = SMALL
+        .replace("mu1 = [0.12, 0.24]", "mu1 = { start = 0.12, stop = 0.48, count = 16 }")
+        .replace("count = 2 }", "count = 32 }\nmode = \"grid\"")
+        .replace("designs = [\"fixed-points\", \"ga\"]", "designs = [\"fixed-points\"]")
+        .replace("[[records]]\nname = \"elcentro\"\nfile = \"elcentro\"\n", "");
+    let (child, scenario, out) = sweep_until_journalled(&dir, &long, 0);
+    let sent = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(sent.success());
+    let stopped = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&stopped.stderr);
+    assert_eq!(stopped.status.code(), Some(130), "{stderr}");
+    let last = stderr.lines().last().unwrap_or_default();
+    assert!(last.starts_with("seismic: interrupted (Ctrl-C)") && last.contains("nothing was written"), "{stderr}");
+    let names: Vec<String> =
+        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(names, vec![".sweep_journal.csv".to_string()], "only the journal is left");
+    let journal = std::fs::read_to_string(out.join(".sweep_journal.csv")).unwrap();
+    let kept = journal.lines().count() - 1;
+    assert!(kept >= 32 && kept < 512, "{kept} rows kept");
+    assert!(!journal.to_lowercase().contains("interrupt"), "{journal}");
+    assert_resumes_to_a_fresh_table(&dir, &scenario, &out);
 }
 
 #[test]
