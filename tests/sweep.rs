@@ -313,7 +313,7 @@ fn a_sweep_stopped_by_ctrl_c_writes_nothing_says_so_and_resumes() {
     assert_eq!(names, vec![".sweep_journal.csv".to_string()], "only the journal is left");
     let journal = std::fs::read_to_string(out.join(".sweep_journal.csv")).unwrap();
     let kept = journal.lines().count() - 1;
-    assert!(kept >= 32 && kept < 512, "{kept} rows kept");
+    assert!((32..512).contains(&kept), "{kept} rows kept");
     assert!(!journal.to_lowercase().contains("interrupt"), "{journal}");
     assert_resumes_to_a_fresh_table(&dir, &scenario, &out);
 }
