@@ -301,8 +301,9 @@ fn a_sweep_stopped_by_ctrl_c_writes_nothing_says_so_and_resumes() {
         .replace("designs = [\"fixed-points\", \"ga\"]", "designs = [\"fixed-points\"]")
         .replace("[[records]]\nname = \"elcentro\"\nfile = \"elcentro\"\n", "");
     let (child, scenario, out) = sweep_until_journalled(&dir, &long, 0);
-    let sent = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(sent.success());
+    // SAFETY: kill(2) on the child's PID, which is ours until we wait for it.
+    let sent = unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    assert_eq!(sent, 0);
     let stopped = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&stopped.stderr);
     assert_eq!(stopped.status.code(), Some(130), "{stderr}");
