@@ -10,7 +10,8 @@ fuzz_target!(|data: &[u8]| {
     let format = [RecordFormat::Auto, RecordFormat::Columns, RecordFormat::TimeValue][usize::from(selector % 3)];
     let options = ReadOptions {
         format,
-        column: usize::from(selector / 3 % 4),
+        // None (the default column), or columns 1 to 3.
+        column: [None, Some(1), Some(2), Some(3)][usize::from(selector / 3 % 4)],
         units: (selector & 0x40 != 0).then_some(AccelerationUnits::CentimetresPerSecond2),
         dt_s: (selector & 0x80 != 0).then_some(0.01),
     };
