@@ -38,8 +38,8 @@ pub enum Error {
         source: crate::solver::IntegrationError,
     },
     /// The job was asked to stop ([`crate::interrupt`], Ctrl-C) before its results were
-    /// complete; nothing of it was written.
-    #[error("interrupted before the results were complete: nothing was written")]
+    /// complete; they are not written.
+    #[error("interrupted before the results were complete")]
     Interrupted,
     /// An output file could not be written.
     #[error("{path}: {message}")]

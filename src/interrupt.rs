@@ -27,3 +27,14 @@ pub fn install(flag: Arc<AtomicBool>) {
 pub fn requested() -> bool {
     FLAG.with(|f| f.borrow().as_ref().is_some_and(|flag| flag.load(Ordering::Relaxed)))
 }
+
+/// [`Error::Interrupted`](crate::Error::Interrupted) when the job this thread works for was asked
+/// to stop: what it computed since may be cut short (a GA's best so far, a spectrum's periods
+/// left out), so it must be neither written nor shown.
+pub fn check() -> crate::Result<()> {
+    if requested() {
+        Err(crate::Error::Interrupted)
+    } else {
+        Ok(())
+    }
+}

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use clap::Parser;
 use seismic::output::OutputDir;
 use seismic::scenario::{RecordSource, Scenario};
+use seismic::solver::IntegrationError;
 
 /// Exit status after Ctrl-C (128 + SIGINT, as shells report a process the signal ended).
 const INTERRUPTED_EXIT: u8 = 130;
@@ -20,7 +21,7 @@ fn main() -> ExitCode {
     let resumable = matches!(args.command, cli::Command::Sweep { .. });
     match execute(args.command) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(_) if stop.load(Ordering::Relaxed) => {
+        Err(e) if stop.load(Ordering::Relaxed) && interrupted(&e) => {
             let kept =
                 if resumable { "; the rows finished so far are kept: the same command resumes from them" } else { "" };
             eprintln!(
@@ -45,10 +46,12 @@ fn stop_on_ctrl_c() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let seen = Arc::clone(&flag);
     let handler = ctrlc::set_handler(move || {
-        if seen.swap(true, Ordering::Relaxed) {
+        if seen.load(Ordering::Relaxed) {
             std::process::exit(INTERRUPTED_EXIT.into());
         }
+        // Said before the flag is set, so that it comes before the line saying they stopped.
         eprintln!("\nseismic: stopping (Ctrl-C): the analyses end within a few steps; Ctrl-C again quits at once");
+        seen.store(true, Ordering::Relaxed);
     });
     if let Err(e) = handler {
         eprintln!("seismic: warning: Ctrl-C will end the process without cleaning up ({e})");
@@ -64,6 +67,22 @@ fn stop_on_ctrl_c() -> Arc<AtomicBool> {
         );
     }
     flag
+}
+
+/// True when `e` is, or was caused by, a stop on request ([`seismic::interrupt`]).
+fn interrupted(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        matches!(c.downcast_ref::<seismic::Error>(), Some(seismic::Error::Interrupted))
+            || matches!(c.downcast_ref::<IntegrationError>(), Some(IntegrationError::Interrupted { .. }))
+    })
+}
+
+/// `result`, unless a stop was asked for while it was computed: then it may be cut short (a
+/// GA's best so far), and is neither shown nor written.
+fn computed<T>(result: seismic::Result<T>) -> anyhow::Result<T> {
+    let value = result?;
+    seismic::interrupt::check()?;
+    Ok(value)
 }
 
 fn execute(command: cli::Command) -> anyhow::Result<()> {
@@ -104,10 +123,11 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         cli::Command::Run { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
             let bar = progress_bar("records");
-            let report = seismic::app::run_with_progress(&scenario, &records, &|done, total| show(&bar, done, total))?;
+            let report = seismic::app::run_with_progress(&scenario, &records, &|done, total| show(&bar, done, total));
             if let Some(b) = &bar {
                 b.finish_and_clear();
             }
+            let report = computed(report)?;
             say(&seismic::output::run_table(&report));
             let files = seismic::output::write_run(&report, &mut folder)?;
             for r in &report.records {
@@ -119,7 +139,7 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         }
         cli::Command::Design { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
-            let comparison = seismic::app::design_records(&scenario, &records)?;
+            let comparison = computed(seismic::app::design_records(&scenario, &records))?;
             say(&seismic::output::design_table(&comparison));
             seismic::output::write_design(&comparison, &mut folder)?
         }
@@ -139,7 +159,7 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         }
         cli::Command::Validate { peer, .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
-            let v = seismic::validate::validate(&scenario, peer.as_deref())?;
+            let v = computed(seismic::validate::validate(&scenario, peer.as_deref()))?;
             if let Some(note) = &v.not_checked {
                 eprintln!("seismic: warning: validate: {note}");
             }
@@ -163,7 +183,7 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         cli::Command::Identify { measured, .. } => {
             let m = seismic::identify::read_measurement(&measured, &scenario.identify)?;
             let mut folder = OutputDir::open(&dir, &inputs)?;
-            let id = seismic::identify::identify(&scenario, &scenario.identify, &m)?;
+            let id = computed(seismic::identify::identify(&scenario, &scenario.identify, &m))?;
             say(&seismic::output::identify_table(&id));
             let files = seismic::output::write_identify(&id, &mut folder)?;
             for w in &id.warnings {
@@ -173,13 +193,13 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         }
         cli::Command::Spectrum { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
-            let report = seismic::app::spectra(&scenario, &records)?;
+            let report = computed(seismic::app::spectra(&scenario, &records))?;
             say(&seismic::output::spectrum_table(&report));
             seismic::output::write_spectrum(&report, &mut folder)?
         }
         cli::Command::Frf { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;
-            let report = seismic::app::frf_records(&scenario, &records)?;
+            let report = computed(seismic::app::frf_records(&scenario, &records))?;
             say(&seismic::output::frf_summary(&report));
             seismic::output::write_frf(&report, &mut folder)?
         }
@@ -239,13 +259,14 @@ fn sweep(
         }
     };
     let hooks = seismic::sweep::SweepHooks { done, finished: &finished, progress: &progress };
-    let rows = seismic::sweep::sweep_with(scenario, records, shard, hooks)?;
+    let rows = seismic::sweep::sweep_with(scenario, records, shard, hooks);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
     if let Some(e) = journal_error.into_inner().ok().flatten() {
         eprintln!("seismic: warning: the resume journal could not be written: {e}");
     }
+    let rows = rows?;
     // The journal goes only once the outputs are safely written.
     let files = write_sweep_outputs(scenario, &rows, &fingerprint, &mut folder)?;
     journal.finish();

@@ -247,7 +247,8 @@ fn run_jobs(
 pub struct SweepHooks<'a> {
     /// Rows from an earlier, interrupted run of the same sweep: their jobs are not run again.
     pub done: Vec<SweepRow>,
-    /// Called with each finished job's rows (a journal, so an interrupted run can resume).
+    /// Called with each finished job's rows (a journal, so an interrupted run can resume); not
+    /// for the jobs of a chunk that ran while a stop was asked for ([`crate::interrupt`]).
     pub finished: &'a (dyn Fn(&[SweepRow]) + Sync),
     /// Called with (jobs done, jobs in all) as jobs finish.
     pub progress: &'a (dyn Fn(usize, usize) + Sync),
@@ -311,7 +312,8 @@ pub fn row_source(spec: &crate::scenario::RecordSpec, g: &GroundMotion) -> Strin
 
 /// Runs the scenario's sweep (or one shard of it) on records read by
 /// [`crate::app::load_records`]. Rows come in point, design, scale, record order; the jobs
-/// (point, design) already in `hooks.done` are taken from there.
+/// (point, design) already in `hooks.done` are taken from there. Fails with
+/// [`Error::Interrupted`] when a stop was asked for ([`crate::interrupt`]) during the sweep.
 pub fn sweep_with(
     scenario: &Scenario,
     records: &[GroundMotion],
@@ -349,6 +351,10 @@ pub fn sweep_with(
     let rows: Vec<Vec<Vec<SweepRow>>> = jobs
         .par_chunks(CHUNK_LANE_GROUPS * F64x4::LANES)
         .map(|chunk| {
+            // Once a stop is asked for, the chunks not yet started are skipped.
+            if crate::interrupt::requested() {
+                return Vec::new();
+            }
             let todo: Vec<(&SweepPoint, usize)> =
                 chunk.iter().copied().filter(|&(p, d)| previous(p, d).is_none()).collect();
             let mut computed = run_jobs(scenario, &todo, &evaluators, &names, &sources).into_iter();
@@ -370,9 +376,7 @@ pub fn sweep_with(
                 .collect()
         })
         .collect();
-    if crate::interrupt::requested() {
-        return Err(Error::Interrupted);
-    }
+    crate::interrupt::check()?;
     Ok(rows.into_iter().flatten().flatten().collect())
 }
 

@@ -288,15 +288,16 @@ fn an_interrupted_sweep_resumes_without_losing_rows() {
 
 /// Ctrl-C (SIGINT) mid-sweep: the analyses stop, the chunks they were in are not journalled
 /// (their rows would hold "interrupted" failures), nothing is written, the lock is released,
-/// the exit status is 130 with one line saying so, and the same command resumes to the table
+/// the exit status is 130 with a last line saying so, and the same command resumes to the table
 /// of a fresh run.
 #[cfg(unix)]
 #[test]
 fn a_sweep_stopped_by_ctrl_c_writes_nothing_says_so_and_resumes() {
     let dir = common::scratch("ctrl_c");
-    // 512 jobs of one record, 16 chunks of 32: the first chunks' rows come long before the end.
+    // 1024 jobs of one record, 32 chunks of 32 (a few seconds): the first chunks' rows come long
+    // before the end.
     let long = SMALL
-        .replace("mu1 = [0.12, 0.24]", "mu1 = { start = 0.12, stop = 0.48, count = 16 }")
+        .replace("mu1 = [0.12, 0.24]", "mu1 = { start = 0.12, stop = 0.48, count = 32 }")
         .replace("count = 2 }", "count = 32 }\nmode = \"grid\"")
         .replace("designs = [\"fixed-points\", \"ga\"]", "designs = [\"fixed-points\"]")
         .replace("[[records]]\nname = \"elcentro\"\nfile = \"elcentro\"\n", "");
@@ -314,7 +315,7 @@ fn a_sweep_stopped_by_ctrl_c_writes_nothing_says_so_and_resumes() {
     assert_eq!(names, vec![".sweep_journal.csv".to_string()], "only the journal is left");
     let journal = std::fs::read_to_string(out.join(".sweep_journal.csv")).unwrap();
     let kept = journal.lines().count() - 1;
-    assert!((32..512).contains(&kept), "{kept} rows kept");
+    assert!((32..1024).contains(&kept), "{kept} rows kept");
     assert!(!journal.to_lowercase().contains("interrupt"), "{journal}");
     assert_resumes_to_a_fresh_table(&dir, &scenario, &out);
 }

@@ -94,9 +94,7 @@ impl OutputDir {
     pub fn commit(&mut self, command: &str, files: Vec<(String, Vec<u8>)>) -> Result<Vec<PathBuf>> {
         // Results computed while a stop was asked for may be cut short (a GA's last generation,
         // a spectrum's periods): they are not written.
-        if crate::interrupt::requested() {
-            return Err(Error::Interrupted);
-        }
+        crate::interrupt::check()?;
         let mut names: Vec<&str> = files.iter().map(|(n, _)| n.as_str()).collect();
         names.sort_unstable();
         if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
