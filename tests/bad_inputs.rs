@@ -79,3 +79,28 @@ fn a_record_past_the_size_limit_is_refused_unread() {
     assert!(err.ends_with("the file is 256 MiB or more, above the 256 MiB limit for an input file"), "{err}");
     let _ = std::fs::remove_file(&path);
 }
+
+/// A string value holding a line break (TOML's `\n`), in every key that takes a name, a kind
+/// or a choice, gives a one-line error (the fuzzer's first scenario find: an unknown kind was
+/// echoed raw).
+#[test]
+fn a_value_holding_a_line_break_gives_a_one_line_error() {
+    let good = "name = \"s\"\n[[absorbers]]\nkind = \"pendulum\"\nfloor = 2\nmode = 1\nmass_ratio = 0.12\ntuning = \"fixed-points\"\n[[records]]\nname = \"kobe\"\nfile = \"kobe\"\n[analysis]\nequations = \"nonlinear\"\nintegrator = \"newmark\"\n";
+    Scenario::parse(good, Path::new("s.toml")).unwrap();
+    // (A file path may hold a line break: the command line and the Python module print such
+    // messages on one line themselves.)
+    let keys = [
+        "name = \"s",
+        "kind = \"pendulum",
+        "tuning = \"fixed-points",
+        "name = \"kobe",
+        "equations = \"nonlinear",
+        "integrator = \"newmark",
+    ];
+    for key in keys {
+        let bad = good.replacen(key, &format!("{key}\\nx"), 1);
+        assert_ne!(bad, good, "{key}");
+        let err = Scenario::parse(&bad, Path::new("s.toml")).map(|_| ()).expect_err(key).to_string();
+        assert!(!err.contains('\n'), "{key}: {err:?}");
+    }
+}

@@ -179,7 +179,12 @@ fn bad_scenarios_fail_cleanly() {
             RECORD,
             vec!["scenario.toml", "unknown field `colum`"],
         ),
-        ("unknown-kind", GOOD.replace("\"pendulum\"", "\"pendulm\""), RECORD, vec!["unknown variant `pendulm`"]),
+        (
+            "unknown-kind",
+            GOOD.replace("\"pendulum\"", "\"pendulm\""),
+            RECORD,
+            vec!["kind = \"pendulm\" is not a device kind: expected one of `pendulum`"],
+        ),
         ("missing-file", GOOD.replace("record.txt", "nowhere.txt"), RECORD, vec!["nowhere.txt", "cannot read"]),
         (
             "npts",

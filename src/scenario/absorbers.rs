@@ -11,14 +11,21 @@ pub(crate) fn take_typed<T: serde::de::DeserializeOwned>(
     match table.remove(key) {
         None => Ok(None),
         Some(v) => {
-            let shown = v.to_string();
-            T::deserialize(v).map(Some).map_err(|e| format!("{key} = {shown}: {}", first_line(&e.to_string())))
+            let shown = shown_in_one_line(&v);
+            T::deserialize(v)
+                .map(Some)
+                .map_err(|e| format!("{key} = {shown}: {}", e.to_string().trim().replace('\n', "\\n")))
         }
     }
 }
 
-pub(crate) fn first_line(s: &str) -> &str {
-    s.lines().next().unwrap_or(s)
+/// `v` as written in TOML, on one line: a string quoted with its line breaks escaped (TOML
+/// itself would write a multi-line string).
+fn shown_in_one_line(v: &toml::Value) -> String {
+    match v {
+        toml::Value::String(s) => format!("{s:?}"),
+        other => other.to_string().replace('\n', "\\n"),
+    }
 }
 
 /// The kind-specific keys left in `table`, as numbers.
@@ -43,7 +50,7 @@ pub(crate) fn absorber(
     let kind_name: String = take_typed(&mut a, "kind")?.ok_or("give the kind (kind = \"pendulum\", ...)")?;
     let kind = devices::kind(&kind_name).ok_or_else(|| {
         let kinds: Vec<String> = devices::names().iter().map(|k| format!("`{k}`")).collect();
-        format!("kind = {kind_name:?}: unknown variant `{kind_name}`, expected one of {}", kinds.join(", "))
+        format!("kind = {kind_name:?} is not a device kind: expected one of {}", kinds.join(", "))
     })?;
     let floor: usize = take_typed(&mut a, "floor")?.ok_or("give the floor it stands on (floor = 1, 2, ...)")?;
     let mode: Option<usize> = take_typed(&mut a, "mode")?;
