@@ -78,11 +78,11 @@ fn interrupted(e: &anyhow::Error) -> bool {
 }
 
 /// `result`, unless a stop was asked for while it was computed: then it may be cut short (a
-/// GA's best so far), and is neither shown nor written.
+/// GA's best so far) or have failed for it (an error that names no interruption), and the
+/// stop is what is reported.
 fn computed<T>(result: seismic::Result<T>) -> anyhow::Result<T> {
-    let value = result?;
     seismic::interrupt::check()?;
-    Ok(value)
+    Ok(result?)
 }
 
 fn execute(command: cli::Command) -> anyhow::Result<()> {
