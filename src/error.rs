@@ -51,6 +51,12 @@ pub enum Error {
     },
 }
 
+/// `s` with its line breaks (`\n`, `\r`) escaped, so that a message stays one line whatever a
+/// name, key or value in it holds.
+pub fn one_line(s: &str) -> String {
+    s.replace('\n', "\\n").replace('\r', "\\r")
+}
+
 impl Error {
     /// An output error of `path` caused by `cause` (its message is the cause's).
     pub fn output(path: impl Into<PathBuf>, cause: impl std::error::Error + Send + Sync + 'static) -> Self {

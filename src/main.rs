@@ -32,7 +32,7 @@ fn main() -> ExitCode {
         Err(e) => {
             // One line, whatever the message holds (a path with a line break). The library's
             // messages already carry their causes' text, so only the outermost is printed.
-            eprintln!("seismic: {}", e.to_string().replace('\n', "\\n"));
+            eprintln!("seismic: {}", seismic::error::one_line(&e.to_string()));
             ExitCode::FAILURE
         }
     }

@@ -97,10 +97,20 @@ fn a_value_holding_a_line_break_gives_a_one_line_error() {
         "equations = \"nonlinear",
         "integrator = \"newmark",
     ];
+    let one_line = |bad: &str, what: &str| {
+        let err = Scenario::parse(bad, Path::new("s.toml")).map(|_| ()).expect_err(what).to_string();
+        assert!(!err.contains(['\n', '\r']), "{what}: {err:?}");
+    };
     for key in keys {
-        let bad = good.replacen(key, &format!("{key}\\nx"), 1);
-        assert_ne!(bad, good, "{key}");
-        let err = Scenario::parse(&bad, Path::new("s.toml")).map(|_| ()).expect_err(key).to_string();
-        assert!(!err.contains('\n'), "{key}: {err:?}");
+        for brk in ["\\n", "\\r"] {
+            let bad = good.replacen(key, &format!("{key}{brk}x"), 1);
+            assert_ne!(bad, good, "{key}");
+            one_line(&bad, key);
+        }
+    }
+    // A key no kind has, holding a string with a line break, or named with one.
+    let absorber = "mass_ratio = 0.12\n";
+    for extra in ["note = \"a\\nb\"\n", "\"a\\nb\" = 1\n", "\"a\\rb\" = 1\n"] {
+        one_line(&good.replacen(absorber, &format!("{absorber}{extra}"), 1), extra);
     }
 }

@@ -32,7 +32,7 @@ create_exception!(
 /// reads no peer results or shards and writes no files, and the library reports a model that
 /// cannot be built as an error of its scenario: the other variants are plain SeismicErrors.
 fn to_py(e: Error) -> PyErr {
-    let message = e.to_string().replace('\n', "\\n");
+    let message = seismic::error::one_line(&e.to_string());
     match e {
         Error::Scenario { .. } => ScenarioError::new_err(message),
         Error::Record { .. } => RecordError::new_err(message),

@@ -14,7 +14,7 @@ pub(crate) fn take_typed<T: serde::de::DeserializeOwned>(
             let shown = shown_in_one_line(&v);
             T::deserialize(v)
                 .map(Some)
-                .map_err(|e| format!("{key} = {shown}: {}", e.to_string().trim().replace('\n', "\\n")))
+                .map_err(|e| format!("{key} = {shown}: {}", crate::error::one_line(e.to_string().trim())))
         }
     }
 }
@@ -24,18 +24,22 @@ pub(crate) fn take_typed<T: serde::de::DeserializeOwned>(
 fn shown_in_one_line(v: &toml::Value) -> String {
     match v {
         toml::Value::String(s) => format!("{s:?}"),
-        other => other.to_string().replace('\n', "\\n"),
+        other => crate::error::one_line(&other.to_string()),
     }
 }
 
-/// The kind-specific keys left in `table`, as numbers.
+/// The kind-specific keys left in `table`, as numbers; a key's name escaped (`"a\nb" = 1`
+/// names no key of any kind, and is shown in errors on one line).
 pub(crate) fn kind_keys(table: toml::Table) -> std::result::Result<Keys, String> {
     let values = table
         .into_iter()
-        .map(|(k, v)| match v {
-            toml::Value::Float(x) => Ok((k, x)),
-            toml::Value::Integer(i) => Ok((k, i as f64)),
-            other => Err(format!("{k} = {other} must be a number")),
+        .map(|(k, v)| {
+            let k = k.escape_debug().to_string();
+            match v {
+                toml::Value::Float(x) => Ok((k, x)),
+                toml::Value::Integer(i) => Ok((k, i as f64)),
+                other => Err(format!("{k} = {} must be a number", shown_in_one_line(&other))),
+            }
         })
         .collect::<std::result::Result<Vec<_>, _>>()?;
     Ok(Keys::new(values))

@@ -373,7 +373,8 @@ impl Scenario {
 /// names the entry in errors.
 pub fn record_entry(entry: toml::Table, base: &Path, source: &str) -> Result<RecordSpec> {
     let fail = |message: String| Error::Record { source_name: source.to_string(), message };
-    let raw: RawRecord = entry.try_into().map_err(|e: toml::de::Error| fail(e.message().trim().replace('\n', " ")))?;
+    let raw: RawRecord =
+        entry.try_into().map_err(|e: toml::de::Error| fail(e.message().trim().replace(['\n', '\r'], " ")))?;
     if raw.scale_to.is_some() || raw.components.is_some() || raw.files.is_some() || raw.generator.is_some() {
         return Err(fail(
             "a single record file is read here: scale_to, components, files and generator go in a scenario".into(),
@@ -391,7 +392,7 @@ fn scenario_error(path: &Path, message: String) -> Error {
 
 /// One line from a TOML error: `line L, column C: message`.
 fn toml_message(text: &str, e: &toml::de::Error) -> String {
-    let message = e.message().trim().replace('\n', " ");
+    let message = e.message().trim().replace(['\n', '\r'], " ");
     match e.span() {
         Some(span) => {
             let before = &text[..span.start.min(text.len())];
