@@ -337,6 +337,8 @@ fn bad_sweep_ranges_and_mass_ratios_are_refused_before_any_work() {
     let cases: Vec<(&str, &str, Vec<&str>)> = vec![
         ("heavy", "mu1 = [30.0]", vec!["[sweep] mu1: mass ratio = 30 is above 10"]),
         ("light", "mu1 = [1e-300]", vec!["[sweep] mu1: mass ratio = 1e-300 is below 1e-6"]),
+        ("negative-ratio", "mu1 = [0.1, -0.1]", vec!["[sweep] mu1: mass ratio = -0.1 must be positive"]),
+        ("nan-ratio", "mu1 = [nan]", vec!["[sweep] mu1: mass ratio = NaN must be positive"]),
         ("typo", "mu1 = { start = 0.1, stop = 0.2, count = 2, step = 1 }", vec!["unknown key `step` in a range"]),
         ("one-of-two", "mu1 = { start = 0.1, stop = 0.2, count = 1 }", vec!["[sweep] mu1: count = 1 has no room"]),
         ("negative", "mu1 = { start = 0.1, stop = 0.2, count = -3 }", vec!["count = -3 must be a whole number"]),

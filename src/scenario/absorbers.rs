@@ -90,7 +90,6 @@ pub(crate) fn absorber(
         }
         (Some(_), Some(_), None) => return Err("give mass_ratio or mass_kg, not both".into()),
         (Some(mu), None, None) => {
-            positive("mass_ratio", mu)?;
             check_mass_ratio("mass_ratio", mu)?;
             if mode.is_none() {
                 return Err("mass_ratio needs the target mode (mode = 1, 2, ...)".into());
@@ -125,9 +124,10 @@ pub(crate) fn mass_in_kg(key: &str, m: f64, building_mass_kg: f64) -> std::resul
     Ok(MassSpec::Kilograms(m))
 }
 
-/// Refuses a mass ratio (given as `key`) outside what a vibration absorber can be: above
-/// [`MAX_MASS_RATIO`] or below [`MIN_ABSORBER_MASS_FRACTION`].
+/// Refuses a mass ratio (given as `key`) outside what a vibration absorber can be: not a
+/// positive number, above [`MAX_MASS_RATIO`] or below [`MIN_ABSORBER_MASS_FRACTION`].
 pub(crate) fn check_mass_ratio(key: &str, mu: f64) -> std::result::Result<(), String> {
+    positive(key, mu)?;
     if mu > MAX_MASS_RATIO {
         return Err(format!(
             "{key} = {} is above {MAX_MASS_RATIO}: an absorber heavier than the building is not a vibration absorber",

@@ -130,9 +130,6 @@ pub(crate) fn range_values(key: &str, r: RawRange) -> std::result::Result<Vec<f6
         return Err(format!("{key}: {} values, above the limit of {MAX_SWEEP_POINTS}", values.len()));
     }
     no_duplicates(key, &values)?;
-    if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
-        return Err(format!("{key}: mass ratio {v} must be positive"));
-    }
     for &mu in &values {
         super::absorbers::check_mass_ratio(&format!("{key}: mass ratio"), mu)?;
     }
