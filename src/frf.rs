@@ -157,7 +157,6 @@ struct Matrices {
 pub struct FrequencyResponse {
     matrices: Matrices,
     one: Work<f64>,
-    four: Work<F64x4>,
     scratch: Scratch,
 }
 
@@ -269,28 +268,30 @@ impl Matrices {
 }
 
 /// Writes the amplitude ratios at `frequencies_hz` into `out` (as long as `frequencies_hz`),
-/// four at a time; the retained counts of one to three floors get loops of a size fixed at
-/// compile time.
+/// `T::LANES` at a time; the retained counts of one to three floors get loops of a size fixed
+/// at compile time (more floors: a work space allocated once per call).
 #[inline(always)]
-fn ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut [f64]) {
+fn ratios<T: Real>(m: &Matrices, frequencies_hz: &[f64], out: &mut [f64]) {
     debug_assert_eq!(out.len(), frequencies_hz.len());
     match m.retained {
-        1 => ratios_at::<1>(m, work, frequencies_hz, out),
-        2 => ratios_at::<2>(m, work, frequencies_hz, out),
-        3 => ratios_at::<3>(m, work, frequencies_hz, out),
-        _ => ratios_at::<0>(m, work, frequencies_hz, out),
+        1 => ratios_at::<T, 1>(m, frequencies_hz, out),
+        2 => ratios_at::<T, 2>(m, frequencies_hz, out),
+        3 => ratios_at::<T, 3>(m, frequencies_hz, out),
+        _ => ratios_at::<T, 0>(m, frequencies_hz, out),
     }
 }
 
 /// [`ratios`] with `P` retained DOFs (0: as many as `m` has).
 #[inline(always)]
-fn ratios_at<const P: usize>(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut [f64]) {
+fn ratios_at<T: Real, const P: usize>(m: &Matrices, frequencies_hz: &[f64], out: &mut [f64]) {
     let p = if P == 0 { m.retained } else { P };
     // For a size known here, the work space is a local array (in registers once unrolled).
     let mut local = ([Cx::default(); 9], [Cx::default(); 3]);
-    let (a, b) = if P == 0 { (&mut work.a[..], &mut work.b[..]) } else { (&mut local.0[..P * P], &mut local.1[..P]) };
-    for (chunk, out) in frequencies_hz.chunks(F64x4::LANES).zip(out.chunks_mut(F64x4::LANES)) {
-        let w = F64x4::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
+    let mut general = Work::new(if P == 0 { p } else { 0 });
+    let (a, b) =
+        if P == 0 { (&mut general.a[..], &mut general.b[..]) } else { (&mut local.0[..P * P], &mut local.1[..P]) };
+    for (chunk, out) in frequencies_hz.chunks(T::LANES).zip(out.chunks_mut(T::LANES)) {
+        let w = T::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
         let amplitude = m.amplitude_with(w, a, b, p);
         for (l, (o, &f)) in out.iter_mut().zip(chunk).enumerate() {
             *o = if f == 0.0 { 1.0 } else { amplitude.lane(l) };
@@ -301,23 +302,23 @@ fn ratios_at<const P: usize>(m: &Matrices, work: &mut Work<F64x4>, frequencies_h
 /// Overwrites `out` with the amplitude ratios at every frequency of `frequencies_hz`, four at a
 /// time in lanes (each value the same as alone). Where the CPU has AVX2
 /// ([`crate::lanes::avx2`]), the loop's AVX2 copy runs: the same bits.
-fn amplitude_ratios(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+fn amplitude_ratios(m: &Matrices, frequencies_hz: &[f64], out: &mut Vec<f64>) {
     out.clear();
     out.resize(frequencies_hz.len(), 0.0);
     #[cfg(target_arch = "x86_64")]
     if crate::lanes::avx2() {
         // SAFETY: the CPU has AVX2, just checked.
-        unsafe { ratios_avx2(m, work, frequencies_hz, out) };
+        unsafe { ratios_avx2(m, frequencies_hz, out) };
         return;
     }
-    ratios(m, work, frequencies_hz, out);
+    ratios::<F64x4>(m, frequencies_hz, out);
 }
 
-/// [`ratios`] compiled for AVX2.
+/// [`ratios`] compiled for AVX2, in [`Avx4`](crate::lanes::Avx4) lanes.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn ratios_avx2(m: &Matrices, work: &mut Work<F64x4>, frequencies_hz: &[f64], out: &mut [f64]) {
-    ratios(m, work, frequencies_hz, out)
+fn ratios_avx2(m: &Matrices, frequencies_hz: &[f64], out: &mut [f64]) {
+    ratios::<crate::lanes::Avx4>(m, frequencies_hz, out)
 }
 
 impl FrequencyResponse {
@@ -339,7 +340,7 @@ impl FrequencyResponse {
             response_dof,
             couples,
         };
-        Self { matrices, one: Work::new(retained), four: Work::new(retained), scratch: Scratch::default() }
+        Self { matrices, one: Work::new(retained), scratch: Scratch::default() }
     }
 
     /// The smallest p such that the trailing block p..n of M, C and K is diagonal (p ≥ 1).
@@ -360,7 +361,7 @@ impl FrequencyResponse {
     /// Amplitude ratios over `frequencies_hz`.
     pub fn curve(&mut self, frequencies_hz: &[f64]) -> Vec<f64> {
         let mut out = Vec::new();
-        amplitude_ratios(&self.matrices, &mut self.four, frequencies_hz, &mut out);
+        amplitude_ratios(&self.matrices, frequencies_hz, &mut out);
         out
     }
 
@@ -379,7 +380,7 @@ impl FrequencyResponse {
             let g = Grid::new(band, grid);
             scratch.grid_hz.extend((0..=grid).map(|i| g.at(i)));
         }
-        amplitude_ratios(&self.matrices, &mut self.four, &scratch.grid_hz, &mut scratch.grid_ratio);
+        amplitude_ratios(&self.matrices, &scratch.grid_hz, &mut scratch.grid_ratio);
         // Per band, its grid maxima, bracketed for the refinement (a NaN answers for the band).
         let mut searches = Vec::new();
         scratch.bands.clear();
@@ -434,7 +435,7 @@ impl FrequencyResponse {
         let scratch = &mut self.scratch;
         scratch.batch_hz.clear();
         scratch.batch_hz.extend(searches.iter().flat_map(|s| [s.x1, s.x2]));
-        amplitude_ratios(&self.matrices, &mut self.four, &scratch.batch_hz, &mut scratch.batch_ratio);
+        amplitude_ratios(&self.matrices, &scratch.batch_hz, &mut scratch.batch_ratio);
         for (s, f) in searches.iter_mut().zip(scratch.batch_ratio.chunks(2)) {
             (s.f1, s.f2) = (f[0], f[1]);
         }
@@ -450,7 +451,7 @@ impl FrequencyResponse {
             if scratch.owners.is_empty() {
                 break;
             }
-            amplitude_ratios(&self.matrices, &mut self.four, &scratch.batch_hz, &mut scratch.batch_ratio);
+            amplitude_ratios(&self.matrices, &scratch.batch_hz, &mut scratch.batch_ratio);
             for (&(k, upper), &f) in scratch.owners.iter().zip(&scratch.batch_ratio) {
                 if upper {
                     searches[k].f2 = f;

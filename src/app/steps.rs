@@ -2,7 +2,7 @@
 //! the one call that steps a model by the scenario's integrator.
 
 use super::*;
-use crate::lanes::F64x4;
+use crate::lanes::{F64x4, Real};
 use crate::metrics::LanePeaks;
 use crate::model::packed::{with_dofs, Packed, WithDofs};
 use crate::solver::{lockstep, IntegrationError, NewmarkSettings};
@@ -138,14 +138,26 @@ struct Lanes<'a> {
     response_floor: usize,
 }
 
-impl WithDofs for Lanes<'_> {
-    type Output = Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>>;
-    fn call<const N: usize>(self) -> Self::Output {
-        let packed = Packed::<F64x4, N>::new(self.models)?;
-        let mut rec = LanePeaks::<F64x4>::new(Layout::of(self.models[0], self.response_floor), N);
+impl Lanes<'_> {
+    /// The designs stepped in lanes of `T` ([`F64x4`], or [`Avx4`](crate::lanes::Avx4) where
+    /// the CPU has AVX2: the same bits).
+    fn step<T: Real, const N: usize>(self) -> Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>> {
+        let packed = Packed::<T, N>::new(self.models)?;
+        let mut rec = LanePeaks::<T>::new(Layout::of(self.models[0], self.response_floor), N);
         Some(lockstep::integrate(&packed, self.settings, self.ground, self.substeps, &mut rec).map(|outcome| {
             let peaks = rec.finish();
             (0..self.models.len()).map(|l| outcome.failures[l].is_none().then(|| peaks[l].clone())).collect()
         }))
+    }
+}
+
+impl WithDofs for Lanes<'_> {
+    type Output = Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>>;
+    fn call<const N: usize>(self) -> Self::Output {
+        #[cfg(target_arch = "x86_64")]
+        if crate::lanes::avx2() {
+            return self.step::<crate::lanes::Avx4, N>();
+        }
+        self.step::<F64x4, N>()
     }
 }

@@ -5,12 +5,14 @@
 //! multiply-adds, and [`Real::sin_cos`] is one routine for both (libm's would differ in the last
 //! bit).
 //!
-//! `F64x4` is a plain `[f64; 4]` whose operations the compiler turns into SIMD instructions:
-//! SSE2 pairs in the default x86-64 build, and 256-bit AVX instructions in the copies of the
-//! lane kernels compiled for AVX2 ([`avx2`] says whether this CPU runs them). It is written
-//! here rather than taken from a SIMD crate because such crates pick their instructions when
-//! the crate is compiled (SSE2 for a default build), not when the program runs; the same
-//! source compiled both ways gives the same bits (no FMA contraction either way).
+//! `F64x4` is a plain `[f64; 4]` whose operations the compiler turns into SIMD instructions
+//! (SSE2 pairs in the default x86-64 build). Where the CPU has AVX2 ([`avx2`]), the lane
+//! kernels take their copies compiled for AVX2 over `Avx4` instead: four lanes in one 256-bit
+//! register, each operation one AVX instruction (the vectoriser left to itself splits an
+//! `F64x4` across halves in the larger kernels; 1.4x slower, measured). They are written here
+//! rather than taken from a SIMD crate because such crates pick their instructions when the
+//! crate is compiled (SSE2 for a default build), not when the program runs; both give the same
+//! bits (no FMA contraction either way), checked by the tests.
 
 use std::cell::Cell;
 use std::fmt::Debug;
@@ -446,6 +448,13 @@ pub fn portable<R>(f: impl FnOnce() -> R) -> R {
     f()
 }
 
+#[cfg(target_arch = "x86_64")]
+mod avx;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx::Avx4;
+#[cfg(all(test, target_arch = "x86_64"))]
+use avx::AvxMask4 as AvxMask;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -492,6 +501,62 @@ mod tests {
                 assert!(same(s1, ws) && same(c1, wc), "f64 at {x}");
             }
         }
+    }
+
+    /// Every `Real` operation of `Avx4` against `f64`'s, lane by lane, bit for bit: the values
+    /// of the sin_cos test and the specials, in every pairing.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx4_does_what_f64_does() {
+        if !avx2() {
+            return;
+        }
+        let mut xs: Vec<f64> = (0..20_001).map(|i| -1e3 + 2e3 * i as f64 / 20_000.0).collect();
+        xs.extend((0..760).map(|i| 1.1f64.powi(i / 2) * if i % 2 == 0 { 1.0 } else { -1.0 }));
+        xs.extend([0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MIN_POSITIVE, 5e-324, 1e308, 0.5]);
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || a.is_nan() && b.is_nan();
+        for (k, four) in xs.chunks(4).enumerate() {
+            let x: [f64; 4] = std::array::from_fn(|l| four[l % four.len()]);
+            let y: [f64; 4] = std::array::from_fn(|l| xs[(7 * k + 3 * l) % xs.len()]);
+            let (v, w) = (Avx4::from_fn(|l| x[l]), Avx4::from_fn(|l| y[l]));
+            let (s, c) = Real::sin_cos(v);
+            let mask = v.greater(w);
+            for l in 0..4 {
+                let (a, b) = (x[l], y[l]);
+                let (s1, c1) = Real::sin_cos(a);
+                assert!(same(s.lane(l), s1) && same(c.lane(l), c1), "sin_cos {a}");
+                for (got, want) in [
+                    ((v + w).lane(l), a + b),
+                    ((v - w).lane(l), a - b),
+                    ((v * w).lane(l), a * b),
+                    ((v / w).lane(l), a / b),
+                    ((-v).lane(l), -a),
+                    (v.abs().lane(l), a.abs()),
+                    (v.to_sqrt().lane(l), a.sqrt()),
+                    (v.max_nan(w).lane(l), Real::max_nan(a, b)),
+                    (Avx4::select(mask, v, w).lane(l), if a > b { a } else { b }),
+                ] {
+                    assert!(same(got, want), "{a} and {b}: {got} against {want}");
+                }
+                assert_eq!(mask.holds(l), a > b);
+                assert_eq!(v.at_most(w).holds(l), a <= b);
+                assert_eq!(v.equals(w).holds(l), a == b);
+                assert_eq!(v.finite().holds(l), a.is_finite());
+                assert_eq!(v.sign_negative().holds(l), a.is_sign_negative());
+                for bit in [0, 1, 52, 63] {
+                    assert_eq!(v.bit_set(bit).holds(l), a.to_bits() >> bit & 1 == 1);
+                }
+                let (m, n) = (mask, v.finite());
+                assert_eq!((m & n).holds(l), a > b && a.is_finite());
+                assert_eq!((m | n).holds(l), a > b || a.is_finite());
+                assert_eq!((m ^ n).holds(l), (a > b) != a.is_finite());
+                assert_eq!((!m).holds(l), !(a > b));
+            }
+            assert_eq!(mask.some(), (0..4).any(|l| x[l] > y[l]));
+            assert_eq!(mask.every(), (0..4).all(|l| x[l] > y[l]));
+        }
+        assert!(<AvxMask as Mask>::uniform(true).every() && !<AvxMask as Mask>::uniform(false).some());
+        assert_eq!(Avx4::default().lane(3).to_bits(), 0.0f64.to_bits());
     }
 
     #[test]
