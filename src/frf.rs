@@ -314,7 +314,7 @@ fn amplitude_ratios(m: &Matrices, frequencies_hz: &[f64], out: &mut Vec<f64>) {
     ratios::<F64x4>(m, frequencies_hz, out);
 }
 
-/// [`ratios`] compiled for AVX2, in [`Avx4`](crate::lanes::Avx4) lanes.
+/// [`ratios`] compiled for AVX2, in `Avx4` lanes (AVX registers).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn ratios_avx2(m: &Matrices, frequencies_hz: &[f64], out: &mut [f64]) {

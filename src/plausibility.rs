@@ -45,14 +45,26 @@ pub fn response_warnings(
     out
 }
 
-/// Warnings on a run: a record that does not start or end near rest, a step rounded to fit the
-/// record interval, a poor energy balance.
+/// Warnings on a run: those of [`record_warnings`], and a poor energy balance.
 pub fn run_warnings(
     ground: &GroundMotion,
     requested_step_s: Option<f64>,
     step_s: f64,
     energy_error: f64,
 ) -> Vec<String> {
+    let mut out = record_warnings(ground, requested_step_s, step_s);
+    if energy_error > MAX_ENERGY_BALANCE_ERROR {
+        out.push(format!(
+            "the energy balance is off by {energy_error:.1e} of the largest energy (above {MAX_ENERGY_BALANCE_ERROR:e}): the integration is doubtful"
+        ));
+    }
+    out
+}
+
+/// Warnings on a record and the step taken through it (s; `requested_step_s` the scenario's,
+/// if any): a record that does not start or end near rest, a step rounded to fit the record
+/// interval. What a sweep row carries of [`run_warnings`] (its lanes keep no energies).
+pub fn record_warnings(ground: &GroundMotion, requested_step_s: Option<f64>, step_s: f64) -> Vec<String> {
     let mut out = Vec::new();
     let samples = ground.samples_m_s2();
     let pga = ground.pga_m_s2();
@@ -78,11 +90,6 @@ pub fn run_warnings(
                 ground.dt_s()
             ));
         }
-    }
-    if energy_error > MAX_ENERGY_BALANCE_ERROR {
-        out.push(format!(
-            "the energy balance is off by {energy_error:.1e} of the largest energy (above {MAX_ENERGY_BALANCE_ERROR:e}): the integration is doubtful"
-        ));
     }
     out
 }

@@ -661,6 +661,31 @@ fn implausible_runs_are_warned_about() {
     }
 }
 
+// A sweep row carries run's record warnings too: the record's first sample is its peak and its
+// last 80 % of it, and 0.0003 s does not divide the 0.005 s interval (17 steps of 2.941176e-4 s).
+#[test]
+fn sweep_rows_carry_the_record_warnings_of_a_run() {
+    let sweep = "[analysis]\nstep_s = 0.0003\n[sweep]\nmu1 = [0.12, 0.24]\ndesigns = [\"fixed-points\"]\n";
+    let (dir, path) = setup("sweep-record-warn", &format!("{QUAKE}scale = 0.01\n"), sweep);
+    std::fs::write(dir.join("quake.txt"), "% Acc. in cm/sec^2 and dt=0.005 sec.\n100\n0\n-50\n30\n80\n").unwrap();
+    let (code, _, err) = seismic(&["sweep", s(&path), "--out", s(&dir.join("out"))]);
+    assert_eq!(code, 0, "{err}");
+    let mut reader = csv::Reader::from_path(dir.join("out/j1_table.csv")).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    let column = headers.iter().position(|h| h == "warnings").unwrap();
+    let rows: Vec<String> = reader.records().map(|r| r.unwrap().get(column).unwrap().to_string()).collect();
+    assert_eq!(rows.len(), 2);
+    for row in rows {
+        for w in [
+            "does not start near zero (0.0100 m/s2, 100 % of its peak)",
+            "does not end near zero (0.0080 m/s2, 80 % of its peak)",
+            "was rounded to 2.941176e-4 s",
+        ] {
+            assert!(row.contains(w), "{w}: {row}");
+        }
+    }
+}
+
 // 19. min-j1 does not depend on the thread count.
 #[test]
 fn min_j1_is_the_same_on_one_and_two_threads() {

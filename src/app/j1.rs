@@ -106,6 +106,8 @@ impl<'a> J1Evaluator<'a> {
             self.storey_height_m,
             absorbers,
         ));
+        let record = &self.records[i];
+        warnings.extend(crate::plausibility::record_warnings(record, a.step_s, record.dt_s() / c.substeps as f64));
         Ok(Sample {
             j1: peaks.response_m() / uncontrolled.response_m(),
             peak_m: peaks.response_m(),

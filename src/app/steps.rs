@@ -139,8 +139,8 @@ struct Lanes<'a> {
 }
 
 impl Lanes<'_> {
-    /// The designs stepped in lanes of `T` ([`F64x4`], or [`Avx4`](crate::lanes::Avx4) where
-    /// the CPU has AVX2: the same bits).
+    /// The designs stepped in lanes of `T` ([`F64x4`], or `Avx4` where the CPU has AVX2: the
+    /// same bits).
     fn step<T: Real, const N: usize>(self) -> Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>> {
         let packed = Packed::<T, N>::new(self.models)?;
         let mut rec = LanePeaks::<T>::new(Layout::of(self.models[0], self.response_floor), N);

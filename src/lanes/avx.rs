@@ -6,9 +6,10 @@
 //! lanewise IEEE ones as `F64x4`'s (AVX has no fused multiply-add; compares and blends are
 //! exact), so the same bits.
 //!
-//! Every operation but `Default` is an AVX instruction: an `Avx4` is made only where
-//! [`avx2`](super::avx2) holds (the dispatch in the kernels that use it), which is what makes
-//! the `unsafe` calls below sound.
+//! Every operation but `Default` is an AVX instruction, and runs only where
+//! [`avx2`](super::avx2) has held (the dispatch in the kernels that use `Avx4`, and the unit
+//! test): what makes the `unsafe` calls below sound. A zero `Avx4` (`Default`, for work
+//! spaces) can be made on any CPU.
 
 use super::{Mask, Real};
 use std::arch::x86_64::*;
@@ -18,7 +19,7 @@ use std::ops::{
     Neg, Not, Sub, SubAssign,
 };
 
-/// Four `f64` lanes in an AVX register (only where the CPU has AVX2, see the module).
+/// Four `f64` lanes in an AVX register (operated on only where the CPU has AVX2, see the module).
 #[derive(Clone, Copy)]
 #[repr(transparent)]
 pub struct Avx4(__m256d);
@@ -33,7 +34,8 @@ impl Avx4 {
     #[inline(always)]
     fn to_array(self) -> [f64; 4] {
         let mut lanes = [0.0; 4];
-        // SAFETY: an Avx4 exists only where the CPU has AVX (module doc); the store is unaligned.
+        // SAFETY: Avx4 operations run only where the CPU has AVX2 (module doc); the store is
+        // unaligned.
         unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), self.0) };
         lanes
     }

@@ -1,5 +1,6 @@
 //! Numbers that hold one design or several designs stepped in lockstep: [`Real`] is `f64` (one
-//! design) or [`F64x4`] (four designs, one per SIMD lane). The model's equations and the
+//! design) or four lanes (four designs, one per SIMD lane): [`F64x4`], or `Avx4` in the lane
+//! kernels' AVX2 copies. The model's equations and the
 //! fixed-size integrator are written once over `Real`, so a lane does exactly the arithmetic of
 //! the same design run alone: every operation here is lanewise IEEE arithmetic without fused
 //! multiply-adds, and [`Real::sin_cos`] is one routine for both (libm's would differ in the last
@@ -9,7 +10,8 @@
 //! (SSE2 pairs in the default x86-64 build). Where the CPU has AVX2 ([`avx2`]), the lane
 //! kernels take their copies compiled for AVX2 over `Avx4` instead: four lanes in one 256-bit
 //! register, each operation one AVX instruction (the vectoriser left to itself splits an
-//! `F64x4` across halves in the larger kernels; 1.4x slower, measured). They are written here
+//! `F64x4` across halves in the larger kernels: the Newmark lanes 1.32 times and the
+//! frequency-response cost 1.28 times slower, measured). They are written here
 //! rather than taken from a SIMD crate because such crates pick their instructions when the
 //! crate is compiled (SSE2 for a default build), not when the program runs; both give the same
 //! bits (no FMA contraction either way), checked by the tests.
@@ -503,21 +505,59 @@ mod tests {
         }
     }
 
-    /// Every `Real` operation of `Avx4` against `f64`'s, lane by lane, bit for bit: the values
-    /// of the sin_cos test and the specials, in every pairing.
+    /// Every `Real` and `Mask` operation of `Avx4` against `f64`'s, lane by lane, bit for bit
+    /// (any NaN for a NaN from arithmetic, whose payload the compiler may take from either
+    /// operand; exact bits from the sign operations): every pair of special values (signed
+    /// zeros and NaNs, a signalling NaN, infinities, the smallest normal and subnormal, huge
+    /// and ordinary values), a range of angles against a shifted copy, and the `sin_cos`
+    /// test's quadrant boundaries and range end.
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx4_does_what_f64_does() {
         if !avx2() {
             return;
         }
-        let mut xs: Vec<f64> = (0..20_001).map(|i| -1e3 + 2e3 * i as f64 / 20_000.0).collect();
-        xs.extend((0..760).map(|i| 1.1f64.powi(i / 2) * if i % 2 == 0 { 1.0 } else { -1.0 }));
-        xs.extend([0.0, -0.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, f64::MIN_POSITIVE, 5e-324, 1e308, 0.5]);
+        let specials = [
+            0.0,
+            -0.0,
+            f64::NAN,
+            -f64::NAN,
+            f64::from_bits(0x7ff0_0000_0000_0001),
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            1e308,
+            -1e308,
+            0.5,
+            -2.5,
+            1.0,
+            3.0,
+        ];
+        let (mut xs, mut ys) = (Vec::new(), Vec::new());
+        for a in specials {
+            for b in specials {
+                xs.push(a);
+                ys.push(b);
+            }
+        }
+        let range: Vec<f64> = (0..20_001).map(|i| -1e3 + 2e3 * i as f64 / 20_000.0).collect();
+        ys.extend(range.iter().map(|x| -0.37 * x + 1.0));
+        xs.extend(range);
+        let edge = 4_503_599_627_370_496.0 * std::f64::consts::FRAC_PI_2;
+        let angles: Vec<f64> = (-40..40)
+            .map(|k| k as f64 * std::f64::consts::FRAC_PI_4)
+            .chain((1..200).map(|k| edge * (1.0 - k as f64 * 1e-4)))
+            .chain((0..760).map(|i| 1.1f64.powi(i / 2) * if i % 2 == 0 { 1.0 } else { -1.0 }))
+            .collect();
+        ys.extend(angles.iter().rev());
+        xs.extend(angles);
+        assert_eq!(xs.len(), ys.len());
         let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || a.is_nan() && b.is_nan();
-        for (k, four) in xs.chunks(4).enumerate() {
+        for (four, other) in xs.chunks(4).zip(ys.chunks(4)) {
             let x: [f64; 4] = std::array::from_fn(|l| four[l % four.len()]);
-            let y: [f64; 4] = std::array::from_fn(|l| xs[(7 * k + 3 * l) % xs.len()]);
+            let y: [f64; 4] = std::array::from_fn(|l| other[l % other.len()]);
             let (v, w) = (Avx4::from_fn(|l| x[l]), Avx4::from_fn(|l| y[l]));
             let (s, c) = Real::sin_cos(v);
             let mask = v.greater(w);
@@ -530,14 +570,19 @@ mod tests {
                     ((v - w).lane(l), a - b),
                     ((v * w).lane(l), a * b),
                     ((v / w).lane(l), a / b),
-                    ((-v).lane(l), -a),
-                    (v.abs().lane(l), a.abs()),
                     (v.to_sqrt().lane(l), a.sqrt()),
                     (v.max_nan(w).lane(l), Real::max_nan(a, b)),
                     (Avx4::select(mask, v, w).lane(l), if a > b { a } else { b }),
                 ] {
                     assert!(same(got, want), "{a} and {b}: {got} against {want}");
                 }
+                assert_eq!((-v).lane(l).to_bits(), (-a).to_bits(), "-{a}");
+                assert_eq!(v.abs().lane(l).to_bits(), a.abs().to_bits(), "|{a}|");
+                assert_eq!(Avx4::splat(a).lane(l).to_bits(), a.to_bits());
+                assert_eq!(
+                    Avx4::select(v.finite(), w, v).lane(l).to_bits(),
+                    if a.is_finite() { b } else { a }.to_bits()
+                );
                 assert_eq!(mask.holds(l), a > b);
                 assert_eq!(v.at_most(w).holds(l), a <= b);
                 assert_eq!(v.equals(w).holds(l), a == b);
@@ -552,6 +597,10 @@ mod tests {
                 assert_eq!((m ^ n).holds(l), (a > b) != a.is_finite());
                 assert_eq!((!m).holds(l), !(a > b));
             }
+            let (mut u, mut z) = (v, v);
+            u += w;
+            z /= w;
+            assert!(same(u.lane(0), x[0] + y[0]) && same(z.lane(0), x[0] / y[0]));
             assert_eq!(mask.some(), (0..4).any(|l| x[l] > y[l]));
             assert_eq!(mask.every(), (0..4).all(|l| x[l] > y[l]));
         }

@@ -1,7 +1,7 @@
 //! Newmark-β on a [`Packed`] model: the transient driver's algorithm (constant-acceleration
 //! predictor, Newton with the default convergence test, step halving, a recorder per committed
 //! step) at a DOF count fixed at compile time, with no allocation in the step loop. `T = f64`
-//! steps one design; `T = F64x4` steps four designs in lockstep, one per lane, with every lane
+//! steps one design; `T = F64x4` (or `Avx4`, its AVX register form) steps four designs in lockstep, one per lane, with every lane
 //! doing exactly the arithmetic of its design stepped alone: Newton iterates until every lane
 //! has converged, a converged lane is held fixed meanwhile, and a lane whose step fails (which
 //! alone would be halved) is stopped and reported, for the caller to run alone.
