@@ -157,7 +157,28 @@ struct Matrices {
 pub struct FrequencyResponse {
     matrices: Matrices,
     one: Work<f64>,
+    lanes: LaneWork,
     scratch: Scratch,
+}
+
+/// The lane loops' work spaces (used beyond three retained floors): one per lane type, so that
+/// a batch allocates nothing.
+#[derive(Debug, Clone)]
+struct LaneWork {
+    portable: Work<F64x4>,
+    #[cfg(target_arch = "x86_64")]
+    avx: Work<crate::lanes::Avx4>,
+}
+
+impl LaneWork {
+    fn new(p: usize) -> Self {
+        // An `Avx4` work space is zeros, made without AVX instructions: safe on any CPU.
+        Self {
+            portable: Work::new(p),
+            #[cfg(target_arch = "x86_64")]
+            avx: Work::new(p),
+        }
+    }
 }
 
 /// Buffers the peak searches reuse, so that their batches allocate nothing.
@@ -269,27 +290,25 @@ impl Matrices {
 
 /// Writes the amplitude ratios at `frequencies_hz` into `out` (as long as `frequencies_hz`),
 /// `T::LANES` at a time; the retained counts of one to three floors get loops of a size fixed
-/// at compile time (more floors: a work space allocated once per call).
+/// at compile time (more floors use `work`).
 #[inline(always)]
-fn ratios<T: Real>(m: &Matrices, frequencies_hz: &[f64], out: &mut [f64]) {
+fn ratios<T: Real>(m: &Matrices, work: &mut Work<T>, frequencies_hz: &[f64], out: &mut [f64]) {
     debug_assert_eq!(out.len(), frequencies_hz.len());
     match m.retained {
-        1 => ratios_at::<T, 1>(m, frequencies_hz, out),
-        2 => ratios_at::<T, 2>(m, frequencies_hz, out),
-        3 => ratios_at::<T, 3>(m, frequencies_hz, out),
-        _ => ratios_at::<T, 0>(m, frequencies_hz, out),
+        1 => ratios_at::<T, 1>(m, work, frequencies_hz, out),
+        2 => ratios_at::<T, 2>(m, work, frequencies_hz, out),
+        3 => ratios_at::<T, 3>(m, work, frequencies_hz, out),
+        _ => ratios_at::<T, 0>(m, work, frequencies_hz, out),
     }
 }
 
 /// [`ratios`] with `P` retained DOFs (0: as many as `m` has).
 #[inline(always)]
-fn ratios_at<T: Real, const P: usize>(m: &Matrices, frequencies_hz: &[f64], out: &mut [f64]) {
+fn ratios_at<T: Real, const P: usize>(m: &Matrices, work: &mut Work<T>, frequencies_hz: &[f64], out: &mut [f64]) {
     let p = if P == 0 { m.retained } else { P };
     // For a size known here, the work space is a local array (in registers once unrolled).
     let mut local = ([Cx::default(); 9], [Cx::default(); 3]);
-    let mut general = Work::new(if P == 0 { p } else { 0 });
-    let (a, b) =
-        if P == 0 { (&mut general.a[..], &mut general.b[..]) } else { (&mut local.0[..P * P], &mut local.1[..P]) };
+    let (a, b) = if P == 0 { (&mut work.a[..], &mut work.b[..]) } else { (&mut local.0[..P * P], &mut local.1[..P]) };
     for (chunk, out) in frequencies_hz.chunks(T::LANES).zip(out.chunks_mut(T::LANES)) {
         let w = T::from_fn(|l| std::f64::consts::TAU * chunk.get(l).copied().unwrap_or(chunk[0]));
         let amplitude = m.amplitude_with(w, a, b, p);
@@ -302,23 +321,23 @@ fn ratios_at<T: Real, const P: usize>(m: &Matrices, frequencies_hz: &[f64], out:
 /// Overwrites `out` with the amplitude ratios at every frequency of `frequencies_hz`, four at a
 /// time in lanes (each value the same as alone). Where the CPU has AVX2
 /// ([`crate::lanes::avx2`]), the loop's AVX2 copy runs: the same bits.
-fn amplitude_ratios(m: &Matrices, frequencies_hz: &[f64], out: &mut Vec<f64>) {
+fn amplitude_ratios(m: &Matrices, work: &mut LaneWork, frequencies_hz: &[f64], out: &mut Vec<f64>) {
     out.clear();
     out.resize(frequencies_hz.len(), 0.0);
     #[cfg(target_arch = "x86_64")]
     if crate::lanes::avx2() {
         // SAFETY: the CPU has AVX2, just checked.
-        unsafe { ratios_avx2(m, frequencies_hz, out) };
+        unsafe { ratios_avx2(m, &mut work.avx, frequencies_hz, out) };
         return;
     }
-    ratios::<F64x4>(m, frequencies_hz, out);
+    ratios(m, &mut work.portable, frequencies_hz, out);
 }
 
 /// [`ratios`] compiled for AVX2, in `Avx4` lanes (AVX registers).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn ratios_avx2(m: &Matrices, frequencies_hz: &[f64], out: &mut [f64]) {
-    ratios::<crate::lanes::Avx4>(m, frequencies_hz, out)
+fn ratios_avx2(m: &Matrices, work: &mut Work<crate::lanes::Avx4>, frequencies_hz: &[f64], out: &mut [f64]) {
+    ratios(m, work, frequencies_hz, out)
 }
 
 impl FrequencyResponse {
@@ -340,7 +359,7 @@ impl FrequencyResponse {
             response_dof,
             couples,
         };
-        Self { matrices, one: Work::new(retained), scratch: Scratch::default() }
+        Self { matrices, one: Work::new(retained), lanes: LaneWork::new(retained), scratch: Scratch::default() }
     }
 
     /// The smallest p such that the trailing block p..n of M, C and K is diagonal (p ≥ 1).
@@ -361,7 +380,7 @@ impl FrequencyResponse {
     /// Amplitude ratios over `frequencies_hz`.
     pub fn curve(&mut self, frequencies_hz: &[f64]) -> Vec<f64> {
         let mut out = Vec::new();
-        amplitude_ratios(&self.matrices, frequencies_hz, &mut out);
+        amplitude_ratios(&self.matrices, &mut self.lanes, frequencies_hz, &mut out);
         out
     }
 
@@ -380,7 +399,7 @@ impl FrequencyResponse {
             let g = Grid::new(band, grid);
             scratch.grid_hz.extend((0..=grid).map(|i| g.at(i)));
         }
-        amplitude_ratios(&self.matrices, &scratch.grid_hz, &mut scratch.grid_ratio);
+        amplitude_ratios(&self.matrices, &mut self.lanes, &scratch.grid_hz, &mut scratch.grid_ratio);
         // Per band, its grid maxima, bracketed for the refinement (a NaN answers for the band).
         let mut searches = Vec::new();
         scratch.bands.clear();
@@ -435,7 +454,7 @@ impl FrequencyResponse {
         let scratch = &mut self.scratch;
         scratch.batch_hz.clear();
         scratch.batch_hz.extend(searches.iter().flat_map(|s| [s.x1, s.x2]));
-        amplitude_ratios(&self.matrices, &scratch.batch_hz, &mut scratch.batch_ratio);
+        amplitude_ratios(&self.matrices, &mut self.lanes, &scratch.batch_hz, &mut scratch.batch_ratio);
         for (s, f) in searches.iter_mut().zip(scratch.batch_ratio.chunks(2)) {
             (s.f1, s.f2) = (f[0], f[1]);
         }
@@ -451,7 +470,7 @@ impl FrequencyResponse {
             if scratch.owners.is_empty() {
                 break;
             }
-            amplitude_ratios(&self.matrices, &scratch.batch_hz, &mut scratch.batch_ratio);
+            amplitude_ratios(&self.matrices, &mut self.lanes, &scratch.batch_hz, &mut scratch.batch_ratio);
             for (&(k, upper), &f) in scratch.owners.iter().zip(&scratch.batch_ratio) {
                 if upper {
                     searches[k].f2 = f;

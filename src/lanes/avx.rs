@@ -41,15 +41,6 @@ impl Avx4 {
     }
 }
 
-impl AvxMask4 {
-    /// Lane `l`'s truth in bit `l`.
-    #[inline(always)]
-    fn bitmask(self) -> u32 {
-        // SAFETY: as for every AvxMask4 operation (module doc).
-        unsafe { _mm256_movemask_pd(self.0) as u32 }
-    }
-}
-
 impl Debug for Avx4 {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "Avx4({:?})", self.to_array())
@@ -121,22 +112,16 @@ impl Not for AvxMask4 {
 }
 
 impl Mask for AvxMask4 {
+    const LANES: usize = 4;
     #[inline(always)]
     fn uniform(b: bool) -> Self {
         // SAFETY: as for every Avx4 operation (module doc).
         Self(unsafe { _mm256_castsi256_pd(_mm256_set1_epi64x(-(b as i64))) })
     }
     #[inline(always)]
-    fn every(self) -> bool {
-        self.bitmask() == 0b1111
-    }
-    #[inline(always)]
-    fn some(self) -> bool {
-        self.bitmask() != 0
-    }
-    #[inline(always)]
-    fn holds(self, l: usize) -> bool {
-        self.bitmask() & (1 << l) != 0
+    fn bitmask(self) -> u32 {
+        // SAFETY: as for every Avx4 operation (module doc).
+        unsafe { _mm256_movemask_pd(self.0) as u32 }
     }
 }
 

@@ -27,14 +27,27 @@ use std::ops::{
 pub trait Mask:
     Copy + Debug + BitAnd<Output = Self> + BitOr<Output = Self> + BitXor<Output = Self> + Not<Output = Self>
 {
+    /// Number of lanes.
+    const LANES: usize;
     /// The same value in every lane.
     fn uniform(b: bool) -> Self;
+    /// Lane `l`'s truth in bit `l`.
+    fn bitmask(self) -> u32;
     /// True when every lane is true.
-    fn every(self) -> bool;
+    #[inline(always)]
+    fn every(self) -> bool {
+        self.bitmask() == (1 << Self::LANES) - 1
+    }
     /// True when any lane is true.
-    fn some(self) -> bool;
+    #[inline(always)]
+    fn some(self) -> bool {
+        self.bitmask() != 0
+    }
     /// Lane `l`.
-    fn holds(self, l: usize) -> bool;
+    #[inline(always)]
+    fn holds(self, l: usize) -> bool {
+        self.bitmask() & (1 << l) != 0
+    }
 }
 
 /// A number holding one value per design in [`Real::LANES`] lanes, with lanewise IEEE arithmetic.
@@ -158,21 +171,14 @@ fn polynomial_5<T: Real>(x: T, p: [f64; 6]) -> T {
 }
 
 impl Mask for bool {
+    const LANES: usize = 1;
     #[inline(always)]
     fn uniform(b: bool) -> Self {
         b
     }
     #[inline(always)]
-    fn every(self) -> bool {
-        self
-    }
-    #[inline(always)]
-    fn some(self) -> bool {
-        self
-    }
-    #[inline(always)]
-    fn holds(self, _l: usize) -> bool {
-        self
+    fn bitmask(self) -> u32 {
+        self as u32
     }
 }
 
@@ -282,11 +288,6 @@ macro_rules! lane_type {
             fn zip(self, o: Self, f: impl Fn(u64, u64) -> u64) -> Self {
                 Self([$(f(self.0[$i], o.0[$i])),*])
             }
-            /// Lane `l`'s truth in bit `l`.
-            #[inline(always)]
-            fn bitmask(self) -> u32 {
-                0 $(| ((self.0[$i] >> 63) as u32) << $i)*
-            }
         }
 
         lanewise! { $t;
@@ -319,21 +320,14 @@ macro_rules! lane_type {
         }
 
         impl Mask for $m {
+            const LANES: usize = $lanes;
             #[inline(always)]
             fn uniform(b: bool) -> Self {
                 Self([(b as u64).wrapping_neg(); $lanes])
             }
             #[inline(always)]
-            fn every(self) -> bool {
-                self.bitmask() == (1 << $lanes) - 1
-            }
-            #[inline(always)]
-            fn some(self) -> bool {
-                self.bitmask() != 0
-            }
-            #[inline(always)]
-            fn holds(self, l: usize) -> bool {
-                self.bitmask() & (1 << l) != 0
+            fn bitmask(self) -> u32 {
+                0 $(| ((self.0[$i] >> 63) as u32) << $i)*
             }
         }
 
