@@ -1,7 +1,8 @@
 //! Cost per Newmark step of the paper's 4-DOF model under Kobe (nonlinear and linear pendulum)
 //! and of the bare building, reported as steps per second by criterion (elements = design
 //! steps): the general driver (`general`), the fixed-size path a single `seismic run` takes
-//! (`single`), and four designs stepped in lockstep lanes as a sweep steps them (`lanes`).
+//! (`single`), four designs stepped in lockstep lanes (`lanes`), and where the CPU has AVX-512
+//! eight (`lanes8`, as a sweep steps them there).
 //! One thread throughout (no rayon inside a run; `RAYON_NUM_THREADS` changes nothing).
 
 #[path = "../tests/common/designs.rs"]
@@ -52,6 +53,17 @@ fn benches(c: &mut Criterion) {
         group.bench_function(format!("{label}/lanes"), |b| {
             b.iter(|| app::simulate_lanes(&lanes, &ground, n, &analysis).unwrap().unwrap())
         });
+        // Eight designs (1 to 1.7 times the paper's mass ratios) in AVX-512's eight lanes.
+        if seismic::lanes::width() == 8 {
+            let designs: Vec<Structure> = (0..8)
+                .map(|i| Structure::new(&s.building, design(&s, 1.0 + 0.1 * i as f64), equations, 9.81).unwrap())
+                .collect();
+            let lanes: Vec<&Structure> = designs.iter().collect();
+            group.throughput(Throughput::Elements(8 * steps));
+            group.bench_function(format!("{label}/lanes8"), |b| {
+                b.iter(|| app::simulate_lanes(&lanes, &ground, n, &analysis).unwrap().unwrap())
+            });
+        }
     }
     let bare = Structure::bare(&s.building, 9.81).unwrap();
     let n = app::substeps(&bare, ground.dt_s(), None);

@@ -11,7 +11,6 @@ use crate::app::{check_records, check_work, in_scenario, runs_of_design, J1Evalu
 use crate::design::{Design, Designer};
 use crate::design::{MassSpec, TuningName};
 use crate::error::{Error, Result};
-use crate::lanes::{F64x4, Real};
 use crate::model::{Absorber, Structure};
 use crate::record::GroundMotion;
 use crate::scenario::{Scenario, SweepMode};
@@ -349,7 +348,7 @@ pub fn sweep_with(
     // Jobs go in chunks of a few lane groups: the chunk's designs step their records together,
     // in lanes of those that share a step count.
     let rows: Vec<Vec<Vec<SweepRow>>> = jobs
-        .par_chunks(CHUNK_LANE_GROUPS * F64x4::LANES)
+        .par_chunks(CHUNK_LANE_GROUPS * crate::lanes::width())
         .map(|chunk| {
             // Once a stop is asked for, the chunks not yet started are skipped.
             if crate::interrupt::requested() {

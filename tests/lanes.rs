@@ -3,7 +3,8 @@
 //! a lane whose step fails stops without stopping the others and its design runs alone (with
 //! step halving); the J1 evaluator's batched samples equal its one-at-a-time samples; and the
 //! fixed-size path agrees with the general driver (a separate implementation) to rounding. The
-//! lane loops' AVX2 copies and default-build copies give the same bits.
+//! lane loops' AVX2 copies and default-build copies give the same bits, and where the CPU has
+//! AVX-512 its eight lanes do what one design alone does.
 
 #[path = "common/designs.rs"]
 mod designs;
@@ -45,22 +46,31 @@ fn every_lane_equals_its_design_run_alone() {
         let ground = app::load_records(&s).unwrap().remove(0);
         let mut a = s.analysis.clone();
         a.equations = equations;
-        // Four lanes, then three (the fourth lane idle).
-        for scales in [&[1.0, 1.1, 1.25, 1.5][..], &[0.8, 1.3, 2.0][..]] {
+        // Four lanes, then three (the fourth lane idle); where the CPU has AVX-512, eight and
+        // six in its eight lanes too.
+        let mut sets = vec![&[1.0, 1.1, 1.25, 1.5][..], &[0.8, 1.3, 2.0][..]];
+        if lanes::width() == 8 {
+            sets.extend([&[0.5, 0.7, 0.9, 1.0, 1.1, 1.25, 1.5, 2.2][..], &[0.6, 0.8, 1.05, 1.3, 1.7, 2.0][..]]);
+        } else {
+            println!("no AVX-512: the eight-lane copy is not tested here");
+        }
+        for scales in sets {
             let models = structures(&s, scales, equations);
             let n = app::substeps(&models[0], ground.dt_s(), None);
             let refs: Vec<&Structure> = models.iter().collect();
             let lanes = app::simulate_lanes(&refs, &ground, n, &a).unwrap().expect("the lane path applies");
             assert_eq!(lanes.len(), scales.len());
             // The default-build copy of the kernel (where this CPU runs the AVX2 one) gives the
-            // same bits.
-            let portable = lanes::portable(|| {
-                assert!(!lanes::avx2(), "portable() turns the AVX2 copies off");
-                app::simulate_lanes(&refs, &ground, n, &a)
-            })
-            .unwrap()
-            .unwrap();
-            assert_eq!(portable, lanes, "{name} {equations:?} {scales:?}: portable and AVX2 copies");
+            // same bits; it has four lanes.
+            if scales.len() <= 4 {
+                let portable = lanes::portable(|| {
+                    assert!(!lanes::avx2(), "portable() turns the AVX2 copies off");
+                    app::simulate_lanes(&refs, &ground, n, &a)
+                })
+                .unwrap()
+                .unwrap();
+                assert_eq!(portable, lanes, "{name} {equations:?} {scales:?}: portable and AVX2 copies");
+            }
             for (model, lane) in models.iter().zip(&lanes) {
                 let single = alone(model, &ground, n, &a).unwrap();
                 assert_eq!(lane.as_ref(), Some(&single), "{name} {equations:?} {scales:?}");
@@ -81,22 +91,32 @@ fn a_lane_that_fails_stops_alone_and_its_design_runs_alone_with_halved_steps() {
     let mut a = s.analysis.clone();
     a.newmark.newton.max_iterations = 1;
     a.newmark.newton.tolerance = 1e-12;
-    let models = structures(&s, &[0.05, 0.3, 1.0, 3.0], Equations::Nonlinear);
-    let n = app::substeps(&models[0], ground.dt_s(), None);
-    let refs: Vec<&Structure> = models.iter().collect();
-    let lanes = app::simulate_lanes(&refs, &ground, n, &a).unwrap().unwrap();
-    let stopped = lanes.iter().filter(|l| l.is_none()).count();
-    println!("{stopped} of 4 lanes stopped");
-    assert!(stopped >= 1 && stopped < 4, "want a mix of stopped and finished lanes, got {stopped} stopped");
-    for (model, lane) in models.iter().zip(&lanes) {
-        let single = alone(model, &ground, n, &a);
-        match lane {
-            Some(peaks) => assert_eq!(Ok(peaks), single.as_ref()),
-            None => {
-                // Alone, the design halves its failed steps and finishes.
-                let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
-                let stats = app::simulate(model, &ground, n, &a, &mut rec).unwrap();
-                assert!(stats.retried_steps > 0, "{stats:?}");
+    // Four lanes, and where the CPU has AVX-512 eight.
+    let mut sets = vec![&[0.05, 0.3, 1.0, 3.0][..]];
+    if lanes::width() == 8 {
+        sets.push(&[0.05, 3.0, 0.1, 0.3, 2.0, 0.6, 1.0, 1.5]);
+    }
+    for scales in sets {
+        let models = structures(&s, scales, Equations::Nonlinear);
+        let n = app::substeps(&models[0], ground.dt_s(), None);
+        let refs: Vec<&Structure> = models.iter().collect();
+        let lanes = app::simulate_lanes(&refs, &ground, n, &a).unwrap().unwrap();
+        let stopped = lanes.iter().filter(|l| l.is_none()).count();
+        println!("{stopped} of {} lanes stopped", lanes.len());
+        assert!(
+            stopped >= 1 && stopped < lanes.len(),
+            "want a mix of stopped and finished lanes, got {stopped} stopped"
+        );
+        for (model, lane) in models.iter().zip(&lanes) {
+            let single = alone(model, &ground, n, &a);
+            match lane {
+                Some(peaks) => assert_eq!(Ok(peaks), single.as_ref()),
+                None => {
+                    // Alone, the design halves its failed steps and finishes.
+                    let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
+                    let stats = app::simulate(model, &ground, n, &a, &mut rec).unwrap();
+                    assert!(stats.retried_steps > 0, "{stats:?}");
+                }
             }
         }
     }
@@ -228,13 +248,21 @@ fn newton_iterations_count_the_converged_solves_on_both_paths() {
     }
 }
 
-/// The AVX2 copies are what runs where the CPU has AVX2 (so that the comparisons with the
-/// default-build copies below and above compare two different codes there).
+/// The AVX2 copies are what runs where the CPU has AVX2, and eight lanes where it has
+/// AVX-512F (so that the comparisons with the default-build copies below and above compare two
+/// different codes there, and the eight-lane cases above run).
 #[test]
-fn the_avx2_copies_run_where_the_cpu_has_avx2() {
+fn the_avx_copies_run_where_the_cpu_has_them() {
     #[cfg(target_arch = "x86_64")]
-    assert_eq!(lanes::avx2(), std::is_x86_feature_detected!("avx2"));
+    {
+        assert_eq!(lanes::avx2(), std::is_x86_feature_detected!("avx2"));
+        let avx512 = lanes::avx2() && std::is_x86_feature_detected!("avx512f");
+        assert_eq!(lanes::avx512(), avx512);
+        assert_eq!(lanes::width(), if avx512 { 8 } else { 4 });
+    }
     assert!(!lanes::portable(lanes::avx2));
+    assert!(!lanes::portable(lanes::avx512));
+    assert_eq!(lanes::portable(lanes::width), 4);
     // A panic inside portable() leaves the thread's setting as it was.
     let before = lanes::avx2();
     assert!(std::panic::catch_unwind(|| lanes::portable(|| panic!("inside"))).is_err());

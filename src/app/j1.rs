@@ -2,7 +2,6 @@
 //! once (what the sweeps and the J1-minimising design call many times).
 
 use super::*;
-use crate::lanes::{F64x4, Real};
 use std::sync::Arc;
 
 /// J1 and the peaks behind it, for one record.
@@ -120,8 +119,9 @@ impl<'a> J1Evaluator<'a> {
 
     /// [`J1Evaluator::evaluate`] of every design in `designs` under record `i`, each result the
     /// same as alone: the designs' runs at the steps their step control starts from (h and
-    /// h/2) go four at a time in lockstep lanes ([`simulate_lanes`]); a design whose lane
-    /// stopped, and any further refinement, runs alone.
+    /// h/2) go [`lanes::width`](crate::lanes::width) at a time in lockstep lanes
+    /// ([`simulate_lanes`]); a design whose lane stopped, and any further refinement, runs
+    /// alone.
     pub fn evaluate_all(&self, designs: &[Vec<Absorber>], i: usize) -> Vec<Result<Sample>> {
         let a = self.analysis;
         let structures: Vec<Result<Structure>> =
@@ -141,7 +141,7 @@ impl<'a> J1Evaluator<'a> {
         // The lane groups of every step count, stepped in parallel.
         let groups: Vec<(usize, &[usize])> = by_steps
             .iter()
-            .flat_map(|(&n, ks)| ks.chunks(F64x4::LANES).filter(|g| g.len() > 1).map(move |g| (n, g)))
+            .flat_map(|(&n, ks)| ks.chunks(crate::lanes::width()).filter(|g| g.len() > 1).map(move |g| (n, g)))
             .collect();
         let stepped: Vec<Option<Vec<Option<Peaks>>>> = groups
             .par_iter()

@@ -111,10 +111,12 @@ impl<R: Recorder> WithDofs for Alone<'_, R> {
     }
 }
 
-/// Steps up to four designs of one layout (`models`) through `ground` in lockstep lanes by
-/// Newmark: per design its peaks, or None where its lane stopped (run it alone: its error, or
-/// a halved step, is its own). None when the path does not apply: another integrator, more
-/// than [`MAX_PACKED_DOFS`](crate::model::MAX_PACKED_DOFS) DOFs, layouts that differ.
+/// Steps up to [`lanes::width`](crate::lanes::width) designs of one layout (`models`; eight
+/// where the CPU has AVX-512, else four) through `ground` in lockstep lanes by Newmark: per
+/// design its peaks, or None where its lane stopped (run it alone: its error, or a halved step,
+/// is its own). None when the path does not apply: another integrator, more than
+/// [`MAX_PACKED_DOFS`](crate::model::MAX_PACKED_DOFS) DOFs, layouts that differ, more designs
+/// than lanes.
 pub fn simulate_lanes(
     models: &[&Structure],
     ground: &GroundMotion,
@@ -139,8 +141,8 @@ struct Lanes<'a> {
 }
 
 impl Lanes<'_> {
-    /// The designs stepped in lanes of `T` ([`F64x4`], or `Avx4` where the CPU has AVX2: the
-    /// same bits).
+    /// The designs stepped in lanes of `T` ([`F64x4`], or `Avx4` where the CPU has AVX2, or
+    /// `Avx8` for more than four where it has AVX-512: the same bits).
     fn step<T: Real, const N: usize>(self) -> Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>> {
         let packed = Packed::<T, N>::new(self.models)?;
         let mut rec = LanePeaks::<T>::new(Layout::of(self.models[0], self.response_floor), N);
@@ -155,8 +157,13 @@ impl WithDofs for Lanes<'_> {
     type Output = Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>>;
     fn call<const N: usize>(self) -> Self::Output {
         #[cfg(target_arch = "x86_64")]
-        if crate::lanes::avx2() {
-            return self.step::<crate::lanes::Avx4, N>();
+        {
+            if self.models.len() > 4 && crate::lanes::avx512() {
+                return self.step::<crate::lanes::Avx8, N>();
+            }
+            if crate::lanes::avx2() {
+                return self.step::<crate::lanes::Avx4, N>();
+            }
         }
         self.step::<F64x4, N>()
     }

@@ -135,6 +135,7 @@ fn compare<const P: i32>(a: Avx4, b: Avx4) -> AvxMask4 {
 impl Real for Avx4 {
     type Mask = AvxMask4;
     const LANES: usize = 4;
+    const BUILD: super::Build = super::Build::Avx2;
     #[inline(always)]
     fn splat(x: f64) -> Self {
         // SAFETY: as for every Avx4 operation (module doc).

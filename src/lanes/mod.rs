@@ -23,6 +23,21 @@ use std::ops::{
     Neg, Not, Sub, SubAssign,
 };
 
+/// Which compiled copy of a lane kernel (the Newmark lanes) a [`Real`] type runs in: each
+/// copy does the same operations, so gives the same bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Build {
+    /// The AVX2 copy where the CPU has it ([`avx2`]), else the default build's (`f64`: one
+    /// design).
+    Detected,
+    /// The default build's ([`F64x4`]).
+    Portable,
+    /// The AVX2 copy (`Avx4`, made only where [`avx2`] holds).
+    Avx2,
+    /// The AVX-512 copy (`Avx8`, made only where [`avx512`] holds).
+    Avx512,
+}
+
 /// Per-lane truth values of a [`Real`].
 pub trait Mask:
     Copy + Debug + BitAnd<Output = Self> + BitOr<Output = Self> + BitXor<Output = Self> + Not<Output = Self>
@@ -71,6 +86,8 @@ pub trait Real:
     type Mask: Mask;
     /// Number of lanes.
     const LANES: usize;
+    /// Which compiled copy of the lane kernels steps this type.
+    const BUILD: Build;
     /// `x` in every lane.
     fn splat(x: f64) -> Self;
     /// Lane `l` from `f(l)`.
@@ -185,6 +202,7 @@ impl Mask for bool {
 impl Real for f64 {
     type Mask = bool;
     const LANES: usize = 1;
+    const BUILD: Build = Build::Detected;
     #[inline(always)]
     fn splat(x: f64) -> Self {
         x
@@ -334,6 +352,7 @@ macro_rules! lane_type {
         impl Real for $t {
             type Mask = $m;
             const LANES: usize = $lanes;
+            const BUILD: Build = Build::Portable;
             #[inline(always)]
             fn splat(x: f64) -> Self {
                 Self([x; $lanes])
@@ -430,6 +449,28 @@ pub fn avx2() -> bool {
     }
 }
 
+/// True when the lane kernels' AVX-512 copies run on this thread: the CPU has AVX-512F and
+/// AVX2 (detected at run time) and [`portable`] is not in force.
+pub fn avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        avx2() && std::is_x86_feature_detected!("avx512f")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Most designs the lane kernels step at once on this thread: 8 where [`avx512`] holds, else 4.
+pub fn width() -> usize {
+    if avx512() {
+        8
+    } else {
+        4
+    }
+}
+
 /// Runs `f` with the lane kernels' default-build copies on this thread even where the CPU has
 /// AVX2: what lets a test check that both copies give the same bits.
 pub fn portable<R>(f: impl FnOnce() -> R) -> R {
@@ -448,8 +489,10 @@ pub fn portable<R>(f: impl FnOnce() -> R) -> R {
 mod avx;
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx::Avx4;
-#[cfg(all(test, target_arch = "x86_64"))]
-use avx::AvxMask4 as AvxMask;
+#[cfg(target_arch = "x86_64")]
+mod avx512;
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx512::Avx8;
 
 #[cfg(test)]
 mod tests {
@@ -499,18 +542,13 @@ mod tests {
         }
     }
 
-    /// Every `Real` and `Mask` operation of `Avx4` against `f64`'s, lane by lane, bit for bit
+    /// Every `Real` and `Mask` operation of `T` against `f64`'s, lane by lane, bit for bit
     /// (any NaN for a NaN from arithmetic, whose payload the compiler may take from either
     /// operand; exact bits from the sign operations): every pair of special values (signed
     /// zeros and NaNs, a signalling NaN, infinities, the smallest normal and subnormal, huge
     /// and ordinary values), a range of angles against a shifted copy, and the `sin_cos`
     /// test's quadrant boundaries and range end.
-    #[cfg(target_arch = "x86_64")]
-    #[test]
-    fn avx4_does_what_f64_does() {
-        if !avx2() {
-            return;
-        }
+    fn does_what_f64_does<T: Real + DivAssign>() {
         let specials = [
             0.0,
             -0.0,
@@ -549,13 +587,14 @@ mod tests {
         xs.extend(angles);
         assert_eq!(xs.len(), ys.len());
         let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || a.is_nan() && b.is_nan();
-        for (four, other) in xs.chunks(4).zip(ys.chunks(4)) {
-            let x: [f64; 4] = std::array::from_fn(|l| four[l % four.len()]);
-            let y: [f64; 4] = std::array::from_fn(|l| other[l % other.len()]);
-            let (v, w) = (Avx4::from_fn(|l| x[l]), Avx4::from_fn(|l| y[l]));
+        let n = T::LANES;
+        for (group, other) in xs.chunks(n).zip(ys.chunks(n)) {
+            let x: Vec<f64> = (0..n).map(|l| group[l % group.len()]).collect();
+            let y: Vec<f64> = (0..n).map(|l| other[l % other.len()]).collect();
+            let (v, w) = (T::from_fn(|l| x[l]), T::from_fn(|l| y[l]));
             let (s, c) = Real::sin_cos(v);
             let mask = v.greater(w);
-            for l in 0..4 {
+            for l in 0..n {
                 let (a, b) = (x[l], y[l]);
                 let (s1, c1) = Real::sin_cos(a);
                 assert!(same(s.lane(l), s1) && same(c.lane(l), c1), "sin_cos {a}");
@@ -566,17 +605,14 @@ mod tests {
                     ((v / w).lane(l), a / b),
                     (v.to_sqrt().lane(l), a.sqrt()),
                     (v.max_nan(w).lane(l), Real::max_nan(a, b)),
-                    (Avx4::select(mask, v, w).lane(l), if a > b { a } else { b }),
+                    (T::select(mask, v, w).lane(l), if a > b { a } else { b }),
                 ] {
                     assert!(same(got, want), "{a} and {b}: {got} against {want}");
                 }
                 assert_eq!((-v).lane(l).to_bits(), (-a).to_bits(), "-{a}");
                 assert_eq!(v.abs().lane(l).to_bits(), a.abs().to_bits(), "|{a}|");
-                assert_eq!(Avx4::splat(a).lane(l).to_bits(), a.to_bits());
-                assert_eq!(
-                    Avx4::select(v.finite(), w, v).lane(l).to_bits(),
-                    if a.is_finite() { b } else { a }.to_bits()
-                );
+                assert_eq!(T::splat(a).lane(l).to_bits(), a.to_bits());
+                assert_eq!(T::select(v.finite(), w, v).lane(l).to_bits(), if a.is_finite() { b } else { a }.to_bits());
                 assert_eq!(mask.holds(l), a > b);
                 assert_eq!(v.at_most(w).holds(l), a <= b);
                 assert_eq!(v.equals(w).holds(l), a == b);
@@ -595,11 +631,32 @@ mod tests {
             u += w;
             z /= w;
             assert!(same(u.lane(0), x[0] + y[0]) && same(z.lane(0), x[0] / y[0]));
-            assert_eq!(mask.some(), (0..4).any(|l| x[l] > y[l]));
-            assert_eq!(mask.every(), (0..4).all(|l| x[l] > y[l]));
+            assert_eq!(mask.some(), (0..n).any(|l| x[l] > y[l]));
+            assert_eq!(mask.every(), (0..n).all(|l| x[l] > y[l]));
         }
-        assert!(<AvxMask as Mask>::uniform(true).every() && !<AvxMask as Mask>::uniform(false).some());
-        assert_eq!(Avx4::default().lane(3).to_bits(), 0.0f64.to_bits());
+        assert!(<T::Mask as Mask>::uniform(true).every() && !<T::Mask as Mask>::uniform(false).some());
+        assert_eq!(T::default().lane(n - 1).to_bits(), 0.0f64.to_bits());
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx4_does_what_f64_does() {
+        if avx2() {
+            does_what_f64_does::<Avx4>();
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx8_does_what_f64_does() {
+        if avx512() {
+            does_what_f64_does::<Avx8>();
+        }
+    }
+
+    #[test]
+    fn f64x4_does_what_f64_does() {
+        does_what_f64_does::<F64x4>();
     }
 
     #[test]

@@ -1,8 +1,9 @@
 //! Newmark-β on a [`Packed`] model: the transient driver's algorithm (constant-acceleration
 //! predictor, Newton with the default convergence test, step halving, a recorder per committed
 //! step) at a DOF count fixed at compile time, with no allocation in the step loop. `T = f64`
-//! steps one design; `T = F64x4` (or `Avx4`, its AVX register form) steps four designs in lockstep, one per lane, with every lane
-//! doing exactly the arithmetic of its design stepped alone: Newton iterates until every lane
+//! steps one design; `T = F64x4` (or `Avx4`, its AVX register form) steps four designs in
+//! lockstep, and `Avx8` (AVX-512) eight, one per lane, with every lane doing exactly the
+//! arithmetic of its design stepped alone: Newton iterates until every lane
 //! has converged, a converged lane is held fixed meanwhile, and a lane whose step fails (which
 //! alone would be halved) is stopped and reported, for the caller to run alone.
 //!
@@ -17,11 +18,11 @@ use super::newmark::{Newmark, NewmarkSettings};
 use super::newton::NewtonFailure;
 use super::rule::IntegrationRule;
 use super::{out_of_bounds, IntegrationError, IntegrationStats, Recorder, DIVERGENCE_LIMIT};
-use crate::lanes::{Mask, Real};
+use crate::lanes::{Build, Mask, Real};
 use crate::model::{Packed, StateRef, TangentWeights};
 
 /// Most lanes a [`Real`] may have here.
-const MAX_LANES: usize = 4;
+const MAX_LANES: usize = 8;
 
 /// What a lockstep run gives: its counters, and per lane the error that stopped it (None: the
 /// lane ran to the end).
@@ -302,9 +303,10 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
 /// is halved as the transient driver does; with several, a lane whose step fails stops (its
 /// error in [`Outcome::failures`]) and the others go on. Errs only when interrupted.
 ///
-/// The loop's AVX2 copy runs where the CPU has AVX2 ([`crate::lanes::avx2`]): the same
-/// operations (on 256-bit registers for lanes, in the three-operand encoding for one design),
-/// so the same bits.
+/// The loop runs in the copy compiled for the lane type ([`Real::BUILD`]): the AVX2 copy for
+/// `Avx4`, and for one design where the CPU has AVX2 ([`crate::lanes::avx2`]); the AVX-512
+/// copy for `Avx8`; else the default build's. The copies do the same operations (on wider
+/// registers, or in the three-operand encoding for one design), so give the same bits.
 pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
     settings: &NewmarkSettings,
@@ -313,9 +315,16 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
     #[cfg(target_arch = "x86_64")]
-    if crate::lanes::avx2() {
-        // SAFETY: the CPU has AVX2, just checked.
-        return unsafe { integrate_avx2(model, settings, excitation, substeps, recorder) };
+    match T::BUILD {
+        Build::Portable => {}
+        Build::Detected if !crate::lanes::avx2() => {}
+        // SAFETY: the CPU has AVX2: just checked for one design; `Avx4` is made only where it
+        // has (crate::lanes).
+        Build::Detected | Build::Avx2 => {
+            return unsafe { integrate_avx2(model, settings, excitation, substeps, recorder) }
+        }
+        // SAFETY: `Avx8` is made only where the CPU has AVX-512F and AVX2 (crate::lanes).
+        Build::Avx512 => return unsafe { integrate_avx512(model, settings, excitation, substeps, recorder) },
     }
     step_either(model, settings, excitation, substeps, recorder)
 }
@@ -324,6 +333,20 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
+    model: &Packed<T, N>,
+    settings: &NewmarkSettings,
+    excitation: &E,
+    substeps: usize,
+    recorder: &mut impl Recorder<T>,
+) -> Result<Outcome, IntegrationError> {
+    step_either(model, settings, excitation, substeps, recorder)
+}
+
+/// [`step_either`] compiled for AVX-512 (for `Avx8` only: one design's loop compiled so was
+/// slower, measured).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2")]
+fn integrate_avx512<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
     settings: &NewmarkSettings,
     excitation: &E,
