@@ -230,17 +230,27 @@ impl ResponseRecorder {
     }
 }
 
+impl ResponseRecorder {
+    /// Appends the committed state at `t_s` (s) to the history.
+    #[inline(never)]
+    fn keep(&mut self, t_s: f64, a_g: f64, s: StateRef) {
+        let nf = self.layout.floors;
+        self.history.time_s.push(t_s);
+        self.history.ground_m_s2.push(a_g);
+        self.history.q.extend_from_slice(s.q);
+        self.history.floor_abs_acc_m_s2.extend(s.a[..nf].iter().map(|a| a + a_g));
+        self.history.strokes.extend(self.layout.absorbers.iter().map(|(d, at)| d.device().stroke(at, s.q)));
+    }
+}
+
 impl Recorder for ResponseRecorder {
+    /// The peaks inline in the step loop; the history (every k-th step) apart.
+    #[inline(always)]
     fn commit(&mut self, t_s: f64, a_g: f64, s: StateRef) {
         self.peaks.commit(&self.layout, a_g, s);
         if let Some(k) = self.keep_every {
             if self.until_kept == 0 {
-                let nf = self.layout.floors;
-                self.history.time_s.push(t_s);
-                self.history.ground_m_s2.push(a_g);
-                self.history.q.extend_from_slice(s.q);
-                self.history.floor_abs_acc_m_s2.extend(s.a[..nf].iter().map(|a| a + a_g));
-                self.history.strokes.extend(self.layout.absorbers.iter().map(|(d, at)| d.device().stroke(at, s.q)));
+                self.keep(t_s, a_g, s);
                 self.until_kept = k;
             }
             self.until_kept -= 1;
