@@ -136,6 +136,11 @@ impl Real for Avx4 {
     type Mask = AvxMask4;
     const LANES: usize = 4;
     const BUILD: super::Build = super::Build::Avx2;
+    type PerLane<U: Copy> = [U; 4];
+    #[inline(always)]
+    fn per_lane<U: Copy>(u: U) -> [U; 4] {
+        [u; 4]
+    }
     #[inline(always)]
     fn splat(x: f64) -> Self {
         // SAFETY: as for every Avx4 operation (module doc).

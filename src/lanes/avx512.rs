@@ -161,6 +161,11 @@ impl Real for Avx8 {
     type Mask = AvxMask8;
     const LANES: usize = 8;
     const BUILD: super::Build = super::Build::Avx512;
+    type PerLane<U: Copy> = [U; 8];
+    #[inline(always)]
+    fn per_lane<U: Copy>(u: U) -> [U; 8] {
+        [u; 8]
+    }
     #[inline(always)]
     fn splat(x: f64) -> Self {
         // SAFETY: as for every Avx8 operation (module doc).

@@ -88,6 +88,10 @@ pub trait Real:
     const LANES: usize;
     /// Which compiled copy of the lane kernels steps this type.
     const BUILD: Build;
+    /// One `U` per lane, in an array of the lane count (per-lane bookkeeping in the kernels).
+    type PerLane<U: Copy>: Copy + AsRef<[U]> + AsMut<[U]>;
+    /// `u` in every lane's slot.
+    fn per_lane<U: Copy>(u: U) -> Self::PerLane<U>;
     /// `x` in every lane.
     fn splat(x: f64) -> Self;
     /// Lane `l` from `f(l)`.
@@ -203,6 +207,11 @@ impl Real for f64 {
     type Mask = bool;
     const LANES: usize = 1;
     const BUILD: Build = Build::Detected;
+    type PerLane<U: Copy> = [U; 1];
+    #[inline(always)]
+    fn per_lane<U: Copy>(u: U) -> [U; 1] {
+        [u]
+    }
     #[inline(always)]
     fn splat(x: f64) -> Self {
         x
@@ -353,6 +362,11 @@ macro_rules! lane_type {
             type Mask = $m;
             const LANES: usize = $lanes;
             const BUILD: Build = Build::Portable;
+            type PerLane<U: Copy> = [U; $lanes];
+            #[inline(always)]
+            fn per_lane<U: Copy>(u: U) -> [U; $lanes] {
+                [u; $lanes]
+            }
             #[inline(always)]
             fn splat(x: f64) -> Self {
                 Self([x; $lanes])

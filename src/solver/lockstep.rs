@@ -155,7 +155,7 @@ struct Stepper<'m, T: Real, const N: usize, const LINEAR: bool> {
     /// The constants of the last step size.
     constants: Constants<T>,
     /// Per lane, why its last Newton solve failed (written when one fails).
-    why: Vec<Option<NewtonFailure>>,
+    why: T::PerLane<Option<NewtonFailure>>,
 }
 
 /// Marks the lanes of `mask` not yet `done` as failed for `why` (into `record`), and done.
@@ -201,17 +201,23 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
         self.model.evaluate(s, a_g, r, tangent);
     }
 
-    /// Factorises the tangent in `k` into `self.factors` (a linear model's from the cache);
-    /// the mask holds where a lane's tangent is singular.
+    /// The factors of the tangent in `k` (a linear model's from the cache).
     #[inline(always)]
-    fn factors(&mut self, c: &Constants<T>, st: &State<T, N>, q1: &[T; N], a_g: T, k: &mut [[T; N]; N]) -> T::Mask {
+    fn factors(
+        &mut self,
+        c: &Constants<T>,
+        st: &State<T, N>,
+        q1: &[T; N],
+        a_g: T,
+        k: &mut [[T; N]; N],
+    ) -> (&Factors<T, N>, T::Mask) {
         if !LINEAR {
             let (f, singular) = Factors::new(k);
             self.factors = f;
-            return singular;
+            return (&self.factors, singular);
         }
         if self.cached == Some(c.step_s.to_bits()) {
-            return <T::Mask as Mask>::uniform(false);
+            return (&self.factors, <T::Mask as Mask>::uniform(false));
         }
         let mut r = [T::splat(0.0); N];
         let s = StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] };
@@ -219,7 +225,7 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
         let (f, singular) = Factors::new(k);
         self.factors = f;
         self.cached = (!singular.some()).then_some(c.step_s.to_bits());
-        singular
+        (&self.factors, singular)
     }
 
     /// Solves one step to the excitation `a_g1` at its end for the lanes in `active`, from the
@@ -237,10 +243,12 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
         let newton = self.settings.newton;
         let (mut r, mut k) = ([T::splat(0.0); N], [[T::splat(0.0); N]; N]);
         let mut failed = <T::Mask as Mask>::uniform(false);
+        let mut lanes = T::per_lane(None);
+        let why = lanes.as_mut();
         self.evaluate(c, q1, a_g1, st, &mut r, Some(&mut k));
         let (r0, finite) = norm(&r);
         let mut done = !active;
-        fail(!finite, &mut failed, &mut done, &mut self.why, NewtonFailure::NonFinite { iteration: 0 });
+        fail(!finite, &mut failed, &mut done, why, NewtonFailure::NonFinite { iteration: 0 });
         done = done | r0.equals(T::splat(0.0));
         let (mut previous, mut increment) = (r0, T::splat(f64::INFINITY));
         let mut iterations = 0;
@@ -253,24 +261,24 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
                 // The tangent at the current iterate (the residual it rewrites is the same).
                 self.evaluate(c, q1, a_g1, st, &mut r, Some(&mut k));
             }
-            let singular = self.factors(c, st, q1, a_g1, &mut k);
-            fail(singular, &mut failed, &mut done, &mut self.why, NewtonFailure::Singular { iteration });
-            self.factors.solve(&mut r);
+            let (factors, singular) = self.factors(c, st, q1, a_g1, &mut k);
+            fail(singular, &mut failed, &mut done, why, NewtonFailure::Singular { iteration });
+            factors.solve(&mut r);
             for i in 0..N {
                 q1[i] = T::select(done, q1[i], q1[i] - r[i]);
             }
             let (step, finite) = norm(&r);
             increment = T::select(done, increment, step);
             let (size, _) = norm(q1);
-            fail(!finite, &mut failed, &mut done, &mut self.why, NewtonFailure::NonFinite { iteration });
+            fail(!finite, &mut failed, &mut done, why, NewtonFailure::NonFinite { iteration });
             self.evaluate(c, q1, a_g1, st, &mut r, None);
             let (residual, finite) = norm(&r);
-            fail(!finite, &mut failed, &mut done, &mut self.why, NewtonFailure::NonFinite { iteration });
+            fail(!finite, &mut failed, &mut done, why, NewtonFailure::NonFinite { iteration });
             done = done | newton.converged_lanes(step, size, residual, previous);
             previous = residual;
         }
         if !done.every() {
-            for (l, w) in self.why.iter_mut().enumerate() {
+            for (l, w) in why.iter_mut().enumerate() {
                 if !done.holds(l) {
                     *w = Some(NewtonFailure::NotConverged {
                         iterations: newton.max_iterations,
@@ -279,7 +287,11 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
                 }
             }
         }
-        (failed | !done, iterations)
+        failed = failed | !done;
+        if failed.some() {
+            self.why = lanes;
+        }
+        (failed, iterations)
     }
 }
 
@@ -387,7 +399,7 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
         cached: None,
         factors: Factors { lu: [zero; N], inverse_pivots: zero },
         constants,
-        why: vec![None; T::LANES],
+        why: T::per_lane(None),
     };
     let mut run = Run { excitation, max_halvings: settings.max_halvings, stats: IntegrationStats::default(), failures };
     for k in 1..=excitation.intervals() * substeps {
@@ -518,7 +530,7 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
         }
         if failed.some() {
             for (l, f) in self.failures.iter_mut().enumerate() {
-                if let (true, None, Some(failure)) = (failed.holds(l), &f, stepper.why[l]) {
+                if let (true, None, Some(failure)) = (failed.holds(l), &f, stepper.why.as_ref()[l]) {
                     *f = Some(IntegrationError::Newton { time_s: span.t0 + h, failure, retries: span.depth });
                 }
             }
