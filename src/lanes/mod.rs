@@ -1,6 +1,7 @@
 //! Numbers that hold one design or several designs stepped in lockstep: [`Real`] is `f64` (one
 //! design) or four lanes (four designs, one per SIMD lane): [`F64x4`], or `Avx4` in the lane
-//! kernels' AVX2 copies. The model's equations and the
+//! kernels' AVX2 copies; or eight lanes, `Avx8`, in the Newmark lanes' AVX-512 copy. The
+//! model's equations and the
 //! fixed-size integrator are written once over `Real`, so a lane does exactly the arithmetic of
 //! the same design run alone: every operation here is lanewise IEEE arithmetic without fused
 //! multiply-adds, and [`Real::sin_cos`] is one routine for both (libm's would differ in the last
@@ -11,7 +12,9 @@
 //! kernels take their copies compiled for AVX2 over `Avx4` instead: four lanes in one 256-bit
 //! register, each operation one AVX instruction (the vectoriser left to itself splits an
 //! `F64x4` across halves in the larger kernels: the Newmark lanes 1.32 times and the
-//! frequency-response cost 1.28 times slower, measured). They are written here
+//! frequency-response cost 1.28 times slower, measured). Where it has AVX-512F too ([`avx512`]),
+//! a sweep steps eight designs at a time in `Avx8`, one 512-bit register (1.5 times the
+//! four-lane throughput per design, measured). They are written here
 //! rather than taken from a SIMD crate because such crates pick their instructions when the
 //! crate is compiled (SSE2 for a default build), not when the program runs; both give the same
 //! bits (no FMA contraction either way), checked by the tests.
