@@ -53,12 +53,9 @@ fn benches(c: &mut Criterion) {
         group.bench_function(format!("{label}/lanes"), |b| {
             b.iter(|| app::simulate_lanes(&lanes, &ground, n, &analysis).unwrap().unwrap())
         });
-        // Eight designs (1 to 1.7 times the paper's mass ratios) in AVX-512's eight lanes.
+        // The same four designs twice (the same work a lane) in AVX-512's eight lanes.
         if seismic::lanes::width() == 8 {
-            let designs: Vec<Structure> = (0..8)
-                .map(|i| Structure::new(&s.building, design(&s, 1.0 + 0.1 * i as f64), equations, 9.81).unwrap())
-                .collect();
-            let lanes: Vec<&Structure> = designs.iter().collect();
+            let lanes: Vec<&Structure> = designs.iter().chain(&designs).collect();
             group.throughput(Throughput::Elements(8 * steps));
             group.bench_function(format!("{label}/lanes8"), |b| {
                 b.iter(|| app::simulate_lanes(&lanes, &ground, n, &analysis).unwrap().unwrap())

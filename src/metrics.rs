@@ -228,9 +228,7 @@ impl ResponseRecorder {
     pub fn finish(self) -> (Peaks, History) {
         (self.peaks.peaks(&self.layout, 0), self.history)
     }
-}
 
-impl ResponseRecorder {
     /// Appends the committed state at `t_s` (s) to the history.
     #[inline(never)]
     fn keep(&mut self, t_s: f64, a_g: f64, s: StateRef) {

@@ -94,7 +94,7 @@ fn a_lane_that_fails_stops_alone_and_its_design_runs_alone_with_halved_steps() {
     // Four lanes, and where the CPU has AVX-512 eight.
     let mut sets = vec![&[0.05, 0.3, 1.0, 3.0][..]];
     if lanes::width() == 8 {
-        sets.push(&[0.05, 3.0, 0.1, 0.3, 2.0, 0.6, 1.0, 1.5]);
+        sets.push(&[0.05, 0.1, 0.3, 0.6, 1.0, 1.5, 2.0, 3.0]);
     }
     for scales in sets {
         let models = structures(&s, scales, Equations::Nonlinear);
@@ -107,6 +107,8 @@ fn a_lane_that_fails_stops_alone_and_its_design_runs_alone_with_halved_steps() {
             stopped >= 1 && stopped < lanes.len(),
             "want a mix of stopped and finished lanes, got {stopped} stopped"
         );
+        // The heavier designs, in the upper half of eight lanes, stop: every lane's failure is kept.
+        assert!(lanes.len() < 8 || lanes[4..].iter().all(Option::is_none), "{lanes:?}");
         for (model, lane) in models.iter().zip(&lanes) {
             let single = alone(model, &ground, n, &a);
             match lane {
@@ -259,6 +261,11 @@ fn the_avx_copies_run_where_the_cpu_has_them() {
         let avx512 = lanes::avx2() && std::is_x86_feature_detected!("avx512f");
         assert_eq!(lanes::avx512(), avx512);
         assert_eq!(lanes::width(), if avx512 { 8 } else { 4 });
+    }
+    // CI sets SEISMIC_REQUIRE_AVX512=1 where /proc/cpuinfo lists avx512f: there the eight-lane
+    // tests must not be skipped.
+    if std::env::var("SEISMIC_REQUIRE_AVX512").is_ok_and(|v| v == "1") {
+        assert_eq!(lanes::width(), 8, "SEISMIC_REQUIRE_AVX512=1, but the eight AVX-512 lanes are off");
     }
     assert!(!lanes::portable(lanes::avx2));
     assert!(!lanes::portable(lanes::avx512));

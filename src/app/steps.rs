@@ -142,7 +142,8 @@ struct Lanes<'a> {
 
 impl Lanes<'_> {
     /// The designs stepped in lanes of `T` ([`F64x4`], or `Avx4` where the CPU has AVX2, or
-    /// `Avx8` for more than four where it has AVX-512: the same bits).
+    /// `Avx8` for more than four where it has AVX-512: the same bits). `Avx4` and `Avx8` are
+    /// made here only once the CPU is known to have them.
     fn step<T: Real, const N: usize>(self) -> Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>> {
         let packed = Packed::<T, N>::new(self.models)?;
         let mut rec = LanePeaks::<T>::new(Layout::of(self.models[0], self.response_floor), N);
@@ -158,7 +159,7 @@ impl WithDofs for Lanes<'_> {
     fn call<const N: usize>(self) -> Self::Output {
         #[cfg(target_arch = "x86_64")]
         {
-            if self.models.len() > 4 && crate::lanes::avx512() {
+            if self.models.len() > F64x4::LANES && crate::lanes::avx512() {
                 return self.step::<crate::lanes::Avx8, N>();
             }
             if crate::lanes::avx2() {

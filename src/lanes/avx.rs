@@ -30,14 +30,11 @@ pub struct Avx4(__m256d);
 pub struct AvxMask4(__m256d);
 
 impl Avx4 {
-    /// The lanes as an array.
+    /// The lanes as an array (no AVX instruction: a reinterpretation of the bits).
     #[inline(always)]
     fn to_array(self) -> [f64; 4] {
-        let mut lanes = [0.0; 4];
-        // SAFETY: Avx4 operations run only where the CPU has AVX2 (module doc); the store is
-        // unaligned.
-        unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), self.0) };
-        lanes
+        // SAFETY: `__m256d` is 32 bytes holding four `f64`s, every bit pattern valid for both.
+        unsafe { std::mem::transmute::<__m256d, [f64; 4]>(self.0) }
     }
 }
 

@@ -1,13 +1,15 @@
 //! [`Avx8`]: eight `f64` lanes held in one 512-bit AVX-512 register, for the lane kernels'
-//! AVX-512 copies: eight designs stepped in the time [`Avx4`](super::Avx4) takes for four
-//! (the Newton step is a chain of dependent operations, so a wider register does twice the
-//! work at about the same latency). The operations are the same lanewise IEEE ones as
+//! AVX-512 copies: eight designs stepped in 1.36 times the time [`Avx4`](super::Avx4) takes
+//! for four (the Newton step is a chain of dependent operations, so a wider register does more
+//! work at about the same latency; measured on the nonlinear step). The operations are the same lanewise IEEE ones as
 //! `Avx4`'s and `f64`'s (no fused multiply-add; compares and blends are exact), so the same
 //! bits; masks are AVX-512's mask registers, one bit a lane.
 //!
-//! Every operation but `Default` and the mask logic (plain bits) is an AVX-512F instruction,
-//! and runs only where [`avx512`](super::avx512) has held (the dispatch in the kernels that
-//! use `Avx8`, and the unit test): what makes the `unsafe` calls below sound.
+//! Every operation but `Default`, `Debug` and the mask logic (plain bits) is an AVX-512F
+//! instruction, and is operated on only where [`avx512`](super::avx512) has held (the dispatch
+//! in the kernels that use `Avx8`, which checks the CPU again, and the unit test): what makes
+//! the `unsafe` calls below sound. A zero `Avx8` (`Default`, for work spaces) can be made and
+//! printed on any CPU.
 
 use super::{Mask, Real};
 use std::arch::x86_64::*;
@@ -29,14 +31,11 @@ pub struct Avx8(__m512d);
 pub struct AvxMask8(__mmask8);
 
 impl Avx8 {
-    /// The lanes as an array.
+    /// The lanes as an array (no AVX-512 instruction: a reinterpretation of the bits).
     #[inline(always)]
     fn to_array(self) -> [f64; 8] {
-        let mut lanes = [0.0; 8];
-        // SAFETY: Avx8 operations run only where the CPU has AVX-512F (module doc); the store
-        // is unaligned.
-        unsafe { _mm512_storeu_pd(lanes.as_mut_ptr(), self.0) };
-        lanes
+        // SAFETY: `__m512d` is 64 bytes holding eight `f64`s, every bit pattern valid for both.
+        unsafe { std::mem::transmute::<__m512d, [f64; 8]>(self.0) }
     }
 
     /// The lanes' IEEE representations.

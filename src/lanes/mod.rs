@@ -13,8 +13,9 @@
 //! register, each operation one AVX instruction (the vectoriser left to itself splits an
 //! `F64x4` across halves in the larger kernels: the Newmark lanes 1.32 times and the
 //! frequency-response cost 1.28 times slower, measured). Where it has AVX-512F too ([`avx512`]),
-//! a sweep steps eight designs at a time in `Avx8`, one 512-bit register (1.5 times the
-//! four-lane throughput per design, measured). They are written here
+//! a sweep steps eight designs at a time in `Avx8`, one 512-bit register (1.47 times the
+//! four-lane throughput per design for the nonlinear step, 1.36 times for the linear one,
+//! measured). They are written here
 //! rather than taken from a SIMD crate because such crates pick their instructions when the
 //! crate is compiled (SSE2 for a default build), not when the program runs; both give the same
 //! bits (no FMA contraction either way), checked by the tests.
@@ -655,6 +656,7 @@ mod tests {
         assert_eq!(T::default().lane(n - 1).to_bits(), 0.0f64.to_bits());
     }
 
+    /// [`does_what_f64_does`] for `Avx4`, where the CPU has AVX2.
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx4_does_what_f64_does() {
@@ -663,6 +665,8 @@ mod tests {
         }
     }
 
+    /// [`does_what_f64_does`] for `Avx8`, where the CPU has AVX-512F (CI requires it there:
+    /// tests/lanes.rs).
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx8_does_what_f64_does() {
@@ -671,32 +675,17 @@ mod tests {
         }
     }
 
+    /// [`does_what_f64_does`] for `F64x4`.
     #[test]
     fn f64x4_does_what_f64_does() {
         does_what_f64_does::<F64x4>();
     }
 
+    /// `max_nan` of one design is NaN where either side is (the ∞-norm of a vector holding a
+    /// NaN must be NaN); the lane types are checked against it above.
     #[test]
-    fn every_lane_does_what_f64_does() {
-        let xs = [0.3, -2.0, f64::NAN, 1e300, -0.0, 4.0, -5.0, 2.5];
-        for xs in xs.chunks(4) {
-            every_lane_of(xs.try_into().unwrap());
-        }
+    fn max_nan_of_one_design_keeps_a_nan() {
         assert!(Real::max_nan(0.5, f64::NAN).is_nan() && Real::max_nan(f64::NAN, 0.5).is_nan());
-    }
-
-    fn every_lane_of(xs: [f64; 4]) {
-        let v = F64x4::new(xs);
-        let (s, c) = Real::sin_cos(v);
-        for (l, &x) in xs.iter().enumerate() {
-            let (s1, c1) = Real::sin_cos(x);
-            assert_eq!(Real::lane(s, l).to_bits(), s1.to_bits(), "lane {l}");
-            assert_eq!(Real::lane(c, l).to_bits(), c1.to_bits(), "lane {l}");
-            assert_eq!(v.greater(F64x4::splat(0.0)).holds(l), x > 0.0);
-            assert_eq!(v.finite().holds(l), x.is_finite());
-            assert_eq!(v.sign_negative().holds(l), x.is_sign_negative());
-            let m = Real::lane(v.max_nan(F64x4::splat(0.5)), l);
-            assert_eq!(m.to_bits(), Real::max_nan(x, 0.5).to_bits(), "lane {l}");
-        }
+        assert_eq!(Real::max_nan(0.5, -1.0), 0.5);
     }
 }

@@ -18,7 +18,7 @@ use super::newmark::{Newmark, NewmarkSettings};
 use super::newton::NewtonFailure;
 use super::rule::IntegrationRule;
 use super::{out_of_bounds, IntegrationError, IntegrationStats, Recorder, DIVERGENCE_LIMIT};
-use crate::lanes::{Build, Mask, Real};
+use crate::lanes::{Mask, Real};
 use crate::model::{Packed, StateRef, TangentWeights};
 
 /// What a lockstep run gives: its counters, and per lane the error that stopped it (None: the
@@ -154,7 +154,8 @@ struct Stepper<'m, T: Real, const N: usize, const LINEAR: bool> {
     cached: Option<u64>,
     /// The constants of the last step size.
     constants: Constants<T>,
-    /// Per lane, why its last Newton solve failed (written when one fails).
+    /// Per lane, why it failed in the last Newton solve in which any lane failed (None for
+    /// the lanes that did not).
     why: T::PerLane<Option<NewtonFailure>>,
 }
 
@@ -312,16 +313,27 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
     #[cfg(target_arch = "x86_64")]
-    match T::BUILD {
-        Build::Portable => {}
-        Build::Detected if !crate::lanes::avx2() => {}
-        // SAFETY: the CPU has AVX2: just checked for one design; `Avx4` is made only where it
-        // has (crate::lanes).
-        Build::Detected | Build::Avx2 => {
-            return unsafe { integrate_avx2(model, settings, excitation, substeps, recorder) }
+    {
+        use crate::lanes::Build;
+        let has = |feature: bool| {
+            // A lane type whose copy the CPU cannot run (a `Real` made outside the crate's
+            // dispatch) is a programming error, never undefined behaviour.
+            assert!(feature, "{}: the CPU lacks the instructions of {:?}", std::any::type_name::<T>(), T::BUILD);
+        };
+        match T::BUILD {
+            Build::Portable => {}
+            Build::Detected if !crate::lanes::avx2() => {}
+            Build::Detected | Build::Avx2 => {
+                has(std::is_x86_feature_detected!("avx2"));
+                // SAFETY: the CPU has AVX2, just checked.
+                return unsafe { integrate_avx2(model, settings, excitation, substeps, recorder) };
+            }
+            Build::Avx512 => {
+                has(std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx2"));
+                // SAFETY: the CPU has AVX-512F and AVX2, just checked.
+                return unsafe { integrate_avx512(model, settings, excitation, substeps, recorder) };
+            }
         }
-        // SAFETY: `Avx8` is made only where the CPU has AVX-512F and AVX2 (crate::lanes).
-        Build::Avx512 => return unsafe { integrate_avx512(model, settings, excitation, substeps, recorder) },
     }
     step_either(model, settings, excitation, substeps, recorder)
 }
