@@ -3,11 +3,11 @@
 //! SIMD instructions, and in the larger kernels (the Newton step, the frequency response) it
 //! splits the lanes across halves and single values, with shuffles between them; a register
 //! type keeps every operation one instruction on all four lanes. The operations are the same
-//! lanewise IEEE ones as `F64x4`'s (`mul_add` is FMA3's fused multiply-add, as exact as libm's
-//! `fma`; compares and blends are exact), so the same bits.
+//! lanewise IEEE ones as `F64x4`'s (AVX has no fused multiply-add; compares and blends are
+//! exact), so the same bits.
 //!
-//! Every operation but `Default` is an AVX (or FMA) instruction, and runs only where
-//! [`avx2`](super::avx2) (AVX2 and FMA) has held (the dispatch in the kernels that use `Avx4`, and the unit
+//! Every operation but `Default` is an AVX instruction, and runs only where
+//! [`avx2`](super::avx2) has held (the dispatch in the kernels that use `Avx4`, and the unit
 //! test): what makes the `unsafe` calls below sound. A zero `Avx4` (`Default`, for work
 //! spaces) can be made on any CPU.
 
@@ -162,12 +162,6 @@ impl Real for Avx4 {
     fn to_sqrt(self) -> Self {
         // SAFETY: as for every Avx4 operation (module doc).
         Self(unsafe { _mm256_sqrt_pd(self.0) })
-    }
-    #[inline(always)]
-    fn mul_add(self, a: Self, b: Self) -> Self {
-        // SAFETY: as for every Avx4 operation (module doc): `avx2()` holds only where the CPU
-        // has FMA too.
-        Self(unsafe { _mm256_fmadd_pd(self.0, a.0, b.0) })
     }
     #[inline(always)]
     fn greater(self, other: Self) -> AvxMask4 {

@@ -2,8 +2,8 @@
 //! AVX-512 copies: eight designs stepped in 1.36 times the time [`Avx4`](super::Avx4) takes
 //! for four (the Newton step is a chain of dependent operations, so a wider register does more
 //! work at about the same latency; measured on the nonlinear step). The operations are the same lanewise IEEE ones as
-//! `Avx4`'s and `f64`'s (`mul_add` is AVX-512F's fused multiply-add, as exact as theirs;
-//! compares and blends are exact), so the same bits; masks are AVX-512's mask registers, one bit a lane.
+//! `Avx4`'s and `f64`'s (no fused multiply-add; compares and blends are exact), so the same
+//! bits; masks are AVX-512's mask registers, one bit a lane.
 //!
 //! Every operation but `Default`, `Debug` and the mask logic (plain bits) is an AVX-512F
 //! instruction, and is operated on only where [`avx512`](super::avx512) has held (the dispatch
@@ -189,11 +189,6 @@ impl Real for Avx8 {
     fn to_sqrt(self) -> Self {
         // SAFETY: as for every Avx8 operation (module doc).
         Self(unsafe { _mm512_sqrt_pd(self.0) })
-    }
-    #[inline(always)]
-    fn mul_add(self, a: Self, b: Self) -> Self {
-        // SAFETY: as for every Avx8 operation (module doc).
-        Self(unsafe { _mm512_fmadd_pd(self.0, a.0, b.0) })
     }
     #[inline(always)]
     fn greater(self, other: Self) -> AvxMask8 {

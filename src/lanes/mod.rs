@@ -3,10 +3,9 @@
 //! kernels' AVX2 copies; or eight lanes, `Avx8`, in the Newmark lanes' AVX-512 copy. The
 //! model's equations and the
 //! fixed-size integrator are written once over `Real`, so a lane does exactly the arithmetic of
-//! the same design run alone: every operation here is lanewise IEEE arithmetic, a multiply-add
-//! is fused only where the code asks for it ([`Real::mul_add`], in every type; IEEE 754 defines
-//! its result exactly), and [`Real::sin_cos`] is one routine for both (libm's would differ in
-//! the last bit).
+//! the same design run alone: every operation here is lanewise IEEE arithmetic without fused
+//! multiply-adds, and [`Real::sin_cos`] is one routine for both (libm's would differ in the last
+//! bit).
 //!
 //! `F64x4` is a plain `[f64; 4]` whose operations the compiler turns into SIMD instructions
 //! (SSE2 pairs in the default x86-64 build). Where the CPU has AVX2 ([`avx2`]), the lane
@@ -19,8 +18,7 @@
 //! measured). They are written here
 //! rather than taken from a SIMD crate because such crates pick their instructions when the
 //! crate is compiled (SSE2 for a default build), not when the program runs; both give the same
-//! bits (the compiler never fuses on its own, and `mul_add` is fused in both: an FMA
-//! instruction, or libm's `fma` in the default build), checked by the tests.
+//! bits (no FMA contraction either way), checked by the tests.
 
 use std::cell::Cell;
 use std::fmt::Debug;
@@ -108,9 +106,6 @@ pub trait Real:
     fn abs(self) -> Self;
     /// `√x` lanewise (correctly rounded).
     fn to_sqrt(self) -> Self;
-    /// `self · a + b` lanewise with one rounding (a fused multiply-add, which IEEE 754 defines
-    /// exactly: the same bits from an FMA instruction and from libm's `fma`).
-    fn mul_add(self, a: Self, b: Self) -> Self;
     /// `self > other` lanewise (false where either is NaN).
     fn greater(self, other: Self) -> Self::Mask;
     /// `self <= other` lanewise (false where either is NaN).
@@ -240,10 +235,6 @@ impl Real for f64 {
     #[inline(always)]
     fn to_sqrt(self) -> Self {
         f64::sqrt(self)
-    }
-    #[inline(always)]
-    fn mul_add(self, a: Self, b: Self) -> Self {
-        f64::mul_add(self, a, b)
     }
     #[inline(always)]
     fn greater(self, other: Self) -> bool {
@@ -401,10 +392,6 @@ macro_rules! lane_type {
                 self.map(f64::sqrt)
             }
             #[inline(always)]
-            fn mul_add(self, a: Self, b: Self) -> Self {
-                Self([$(self.0[$i].mul_add(a.0[$i], b.0[$i])),*])
-            }
-            #[inline(always)]
             fn greater(self, other: Self) -> $m {
                 self.test(other, |a, b| a > b)
             }
@@ -467,12 +454,12 @@ thread_local! {
     static PORTABLE: Cell<bool> = const { Cell::new(false) };
 }
 
-/// True when the lane kernels' AVX2 copies run on this thread: the CPU has AVX2 and FMA
-/// (detected at run time) and [`portable`] is not in force.
+/// True when the lane kernels' AVX2 copies run on this thread: the CPU has AVX2 (detected at
+/// run time) and [`portable`] is not in force.
 pub fn avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
-        !PORTABLE.get() && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+        !PORTABLE.get() && std::is_x86_feature_detected!("avx2")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -635,7 +622,6 @@ mod tests {
                     ((v * w).lane(l), a * b),
                     ((v / w).lane(l), a / b),
                     (v.to_sqrt().lane(l), a.sqrt()),
-                    (v.mul_add(w, v).lane(l), a.mul_add(b, a)),
                     (v.max_nan(w).lane(l), Real::max_nan(a, b)),
                     (T::select(mask, v, w).lane(l), if a > b { a } else { b }),
                 ] {
@@ -668,11 +654,6 @@ mod tests {
         }
         assert!(<T::Mask as Mask>::uniform(true).every() && !<T::Mask as Mask>::uniform(false).some());
         assert_eq!(T::default().lane(n - 1).to_bits(), 0.0f64.to_bits());
-        // Fused, one rounding: (1 + 2⁻³⁰)² − (1 + 2⁻²⁹) is 2⁻⁶⁰ exactly, where a multiply
-        // rounded before the add gives 0.
-        let x = T::splat(1.0 + 2f64.powi(-30));
-        let fused = x.mul_add(x, T::splat(-(1.0 + 2f64.powi(-29))));
-        assert!((0..n).all(|l| fused.lane(l) == 2f64.powi(-60)), "{fused:?}");
     }
 
     /// [`does_what_f64_does`] for `Avx4`, where the CPU has AVX2.

@@ -12,12 +12,6 @@
 //! entry counts as singular, which fails the Newton step like any other failure (halved when
 //! alone). A linear model's tangent is the same at every state, so its factors are computed
 //! once per step size.
-//!
-//! The predictor, the kinematics, the factorisation and the solve fuse their multiply-adds
-//! ([`Real::mul_add`]: one rounding, shorter chains of dependent operations; 2-8 % off the
-//! step, measured). A fused multiply-add is exact by IEEE 754 on every CPU, so the lanes and
-//! one design still do the same arithmetic; the general driver does not fuse, and agrees to
-//! rounding.
 
 use super::excitation::Excitation;
 use super::newmark::{Newmark, NewmarkSettings};
@@ -81,7 +75,7 @@ impl<T: Real, const N: usize> Factors<T, N> {
                 lu[col][row] = f;
                 for j in col + 1..N {
                     let u = lu[j][col];
-                    lu[j][row] = (-f).mul_add(u, lu[j][row]);
+                    lu[j][row] -= f * u;
                 }
             }
         }
@@ -94,13 +88,13 @@ impl<T: Real, const N: usize> Factors<T, N> {
         for row in 1..N {
             for j in 0..row {
                 let x = b[j];
-                b[row] = (-self.lu[j][row]).mul_add(x, b[row]);
+                b[row] -= self.lu[j][row] * x;
             }
         }
         for row in (0..N).rev() {
             let mut s = b[row];
             for j in row + 1..N {
-                s = (-self.lu[j][row]).mul_add(b[j], s);
+                s -= self.lu[j][row] * b[j];
             }
             b[row] = s * self.inverse_pivots[row];
         }
@@ -185,9 +179,8 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
     #[inline(always)]
     fn kinematics(c: &Constants<T>, q1: &[T; N], st: &mut State<T, N>) {
         for i in 0..N {
-            let dq = (-c.h).mul_add(st.v0[i], q1[i] - st.q0[i]);
-            st.a1[i] = dq.mul_add(c.c_q, -(c.c_a * st.a0[i]));
-            st.v1[i] = c.h.mul_add(c.g1.mul_add(st.a1[i], c.g0 * st.a0[i]), st.v0[i]);
+            st.a1[i] = (q1[i] - st.q0[i] - c.h * st.v0[i]) * c.c_q - c.c_a * st.a0[i];
+            st.v1[i] = st.v0[i] + c.h * (c.g0 * st.a0[i] + c.g1 * st.a1[i]);
         }
     }
 
@@ -308,11 +301,10 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
 /// is halved as the transient driver does; with several, a lane whose step fails stops (its
 /// error in [`Outcome::failures`]) and the others go on. Errs only when interrupted.
 ///
-/// The loop runs in the copy compiled for the lane type ([`Real::BUILD`]): the AVX2 and FMA copy
-/// for `Avx4`, and for one design where the CPU has both ([`crate::lanes::avx2`]); the AVX-512
+/// The loop runs in the copy compiled for the lane type ([`Real::BUILD`]): the AVX2 copy for
+/// `Avx4`, and for one design where the CPU has AVX2 ([`crate::lanes::avx2`]); the AVX-512
 /// copy for `Avx8`; else the default build's. The copies do the same operations (on wider
-/// registers, or in the three-operand encoding for one design; a fused multiply-add as an FMA
-/// instruction or, in the default build, libm's `fma`), so give the same bits.
+/// registers, or in the three-operand encoding for one design), so give the same bits.
 pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
     settings: &NewmarkSettings,
@@ -332,15 +324,13 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
             Build::Portable => {}
             Build::Detected if !crate::lanes::avx2() => {}
             Build::Detected | Build::Avx2 => {
-                has(std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma"));
-                // SAFETY: the CPU has AVX2 and FMA, just checked.
+                has(std::is_x86_feature_detected!("avx2"));
+                // SAFETY: the CPU has AVX2, just checked.
                 return unsafe { integrate_avx2(model, settings, excitation, substeps, recorder) };
             }
             Build::Avx512 => {
-                has(std::is_x86_feature_detected!("avx512f")
-                    && std::is_x86_feature_detected!("avx2")
-                    && std::is_x86_feature_detected!("fma"));
-                // SAFETY: the CPU has AVX-512F, AVX2 and FMA, just checked.
+                has(std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx2"));
+                // SAFETY: the CPU has AVX-512F and AVX2, just checked.
                 return unsafe { integrate_avx512(model, settings, excitation, substeps, recorder) };
             }
         }
@@ -348,9 +338,9 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     step_either(model, settings, excitation, substeps, recorder)
 }
 
-/// [`step_either`] compiled for AVX2 and FMA.
+/// [`step_either`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
+#[target_feature(enable = "avx2")]
 fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
     settings: &NewmarkSettings,
@@ -364,7 +354,7 @@ fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
 /// [`step_either`] compiled for AVX-512 (for `Avx8` only: one design's loop compiled so was
 /// slower, measured).
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
+#[target_feature(enable = "avx512f,avx2")]
 fn integrate_avx512<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
     settings: &NewmarkSettings,
@@ -536,7 +526,7 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
         let c = stepper.constants;
         let mut q1 = [T::splat(0.0); N];
         for i in 0..N {
-            q1[i] = c.half_h2.mul_add(st.a0[i], c.h.mul_add(st.v0[i], st.q0[i]));
+            q1[i] = st.q0[i] + c.h * st.v0[i] + c.half_h2 * st.a0[i];
         }
         let (failed, iterations) = stepper.newton(&c, T::splat(span.a_g1), st, &mut q1, active);
         let failed = failed & active;
