@@ -198,7 +198,7 @@ impl Generator {
             // Independent Gaussian coefficients, E|X_k|² = G(f_k) Δf / 2 (the inverse FFT is not
             // normalised; the conjugate half doubles the power): E[x²] = Σ G Δf.
             let (re, im): (f64, f64) = (StandardNormal.sample(&mut rng), StandardNormal.sample(&mut rng));
-            let edge = bin == 0 || (bin == last && n % 2 == 0);
+            let edge = bin == 0 || (bin == last && n.is_multiple_of(2));
             let sigma = if edge { 0.0 } else { (scale * self.shape_at(bin as f64 * df) * df / 4.0).sqrt() };
             *x = realfft::num_complex::Complex::new(sigma * re, sigma * im);
         }

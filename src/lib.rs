@@ -28,6 +28,10 @@
 //! assert!(report.records[0].performance.j1 < 1.0);
 //! ```
 
+// The numerical kernels index several arrays of one length by one DOF, lane or frequency index,
+// and the checks write `!(x <= limit)` so that NaN is refused along with out-of-range values.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod accuracy;
 pub mod app;
 pub mod design;

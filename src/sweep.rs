@@ -416,7 +416,7 @@ pub fn merge(scenario: &Scenario, tables: Vec<(String, Vec<SweepRow>)>) -> Resul
         })?;
         keyed.push((k, shard, row));
     }
-    keyed.sort_by(|a, b| a.0.cmp(&b.0));
+    keyed.sort_by_key(|a| a.0);
     if let Some(w) = keyed.windows(2).find(|w| w[0].0 == w[1].0) {
         return Err(merge_error(
             scenario,

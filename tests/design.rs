@@ -50,7 +50,7 @@ fn frf_matches_den_hartog_for_one_absorber_of_either_kind() {
     let pendulum =
         Absorber::new(Pendulum { floor: 1, mass_kg: md, length_m: r, damping_nms: 2.0 * zeta * md * wd * r * r });
     for kind in [spring, pendulum] {
-        let mut frf = single_storey_frf(kind.clone());
+        let mut frf = single_storey_frf(kind);
         let mut worst: f64 = 0.0;
         for i in 1..400 {
             let g = 0.005 * i as f64;

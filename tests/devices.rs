@@ -94,7 +94,7 @@ fn library(
     struct Keep(usize, usize, Vec<Vec<f64>>);
     impl seismic::solver::Recorder for Keep {
         fn commit(&mut self, _t: f64, _a: f64, s: seismic::model::StateRef) {
-            if self.1 % self.0 == 0 {
+            if self.1.is_multiple_of(self.0) {
                 self.2.push(s.q.to_vec());
             }
             self.1 += 1;

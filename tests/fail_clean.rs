@@ -746,7 +746,7 @@ fn generated_values_print_without_float_noise() {
     let table = std::fs::read_to_string(out.join("j1_table.csv")).unwrap();
     assert!(table.contains(",0.3,0.06,"), "{table}");
     // The default sweep: 1x to 4x the base ratio.
-    let (dir, path) = setup("noise-default", &format!("{QUAKE}"), "");
+    let (dir, path) = setup("noise-default", QUAKE, "");
     let scenario = seismic::scenario::Scenario::load(&path).unwrap();
     let mu1: Vec<String> = scenario.sweep.ratios[0].1.iter().map(|m| m.to_string()).collect();
     assert_eq!(mu1[1], "0.132");

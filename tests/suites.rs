@@ -39,7 +39,7 @@ fn a_glob_or_a_folder_gives_one_record_per_file() {
     let records = seismic::app::load_records(&s).unwrap();
     assert_eq!(records.iter().map(|g| g.meta().component.clone().unwrap()).collect::<Vec<_>>(), ["HNE", "HNN"]);
     let err = Scenario::parse(
-        &format!("name = \"x\"\n[[records]]\nfiles = \"formats/nothing/*.AT2\"\n"),
+        "name = \"x\"\n[[records]]\nfiles = \"formats/nothing/*.AT2\"\n",
         Path::new("tests/data/suite.toml"),
     )
     .unwrap_err()

@@ -172,10 +172,8 @@ pub fn genetic_algorithm(cost: &impl Cost, s: &GaSettings, rng: &mut impl Rng) -
             let mut c2 = pa.clone();
             c1[alpha] = ma[alpha] - beta * (ma[alpha] - pa[alpha]);
             c2[alpha] = pa[alpha] + beta * (ma[alpha] - pa[alpha]);
-            for v in alpha + 1..nvar {
-                c1[v] = pa[v];
-                c2[v] = ma[v];
-            }
+            c1[alpha + 1..nvar].copy_from_slice(&pa[alpha + 1..nvar]);
+            c2[alpha + 1..nvar].copy_from_slice(&ma[alpha + 1..nvar]);
             children.push(c1);
             if children.len() < s.population - keep {
                 children.push(c2);

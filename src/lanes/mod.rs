@@ -139,6 +139,7 @@ pub trait Real:
 /// (so the same bits, checked by a test, for |x| < 7e15 rad; beyond that no digit of the angle
 /// is left and this gives (±0, 1)).
 #[inline(always)]
+#[allow(clippy::excessive_precision)] // Cephes' constants as published, to check against the source.
 fn sin_cos<T: Real>(x: T) -> (T, T) {
     let c = T::splat;
     let xa = x.abs();

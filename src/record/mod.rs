@@ -365,7 +365,7 @@ fn refuse_other_series(source: &str, text: &str, format: RecordFormat) -> std::r
         _ => text
             .lines()
             .take(100)
-            .take_while(|l| !l.split_whitespace().next().is_some_and(|t| t.parse::<f64>().is_ok()))
+            .take_while(|l| l.split_whitespace().next().is_none_or(|t| t.parse::<f64>().is_err()))
             .collect(),
     };
     for (i, line) in header.iter().enumerate() {

@@ -124,7 +124,7 @@ pub(crate) fn analysis(a: RawAnalysis, floors: usize) -> std::result::Result<Ana
     }
     let defaults = NewmarkSettings::default();
     let (gamma, beta) = (a.gamma.unwrap_or(defaults.gamma), a.beta.unwrap_or(defaults.beta));
-    if !(gamma.is_finite() && gamma >= 0.5 - 1e-12 && gamma <= 1.0) {
+    if !(gamma.is_finite() && (0.5 - 1e-12..=1.0).contains(&gamma)) {
         return Err(format!("gamma = {gamma} must lie in [0.5, 1]"));
     }
     if !(beta.is_finite() && beta > 0.0 && beta <= 0.5) {

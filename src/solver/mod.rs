@@ -123,7 +123,7 @@ pub(crate) fn check_state(time_s: f64, q: &[f64], v: &[f64]) -> Result<(), Integ
 /// Fails when the job was asked to stop ([`crate::interrupt`]), on every
 /// [`CHECK_EVERY`](crate::interrupt::CHECK_EVERY)-th step `k`.
 pub(crate) fn check_interrupt(k: usize, time_s: f64) -> Result<(), IntegrationError> {
-    if k % crate::interrupt::CHECK_EVERY == 0 && crate::interrupt::requested() {
+    if k.is_multiple_of(crate::interrupt::CHECK_EVERY) && crate::interrupt::requested() {
         return Err(IntegrationError::Interrupted { time_s });
     }
     Ok(())
