@@ -17,7 +17,7 @@ use seismic::app::{self, J1Evaluator};
 use seismic::frf::FrequencyResponse;
 use seismic::lanes;
 use seismic::metrics::{Layout, Peaks, ResponseRecorder};
-use seismic::model::{Absorber, Building, Equations, LinearSystem, Model, Structure};
+use seismic::model::{Absorber, Building, Device, Equations, LinearSystem, Model, Structure};
 use seismic::record::GroundMotion;
 use seismic::scenario::{AnalysisSettings, Scenario};
 use seismic::solver::Newmark;
@@ -178,6 +178,75 @@ fn liquid_column(s: &Scenario, head_loss: f64) -> Structure {
         linearisation_velocity_m_s: 0.1,
     };
     Structure::new(&s.building, vec![Absorber::new(column)], Equations::Nonlinear, 9.81).unwrap()
+}
+
+/// The paper's design with a nonlinear liquid column added on floor 2: two nonlinear devices.
+fn paper_and_liquid_column(s: &Scenario) -> Structure {
+    let mut absorbers = design(s, 1.0);
+    absorbers.extend(liquid_column(s, 20.0).absorbers().iter().cloned());
+    Structure::new(&s.building, absorbers, Equations::Nonlinear, 9.81).unwrap()
+}
+
+#[test]
+fn a_nonlinear_device_changes_only_its_own_row_and_column_of_the_tangent() {
+    // What lets the fixed-size path keep the rest of the tangent per step size: every entry
+    // outside the nonlinear device's row and column is the same at two unlike states.
+    let s = scenario("kobe");
+    let paper = structures(&s, &[1.0], Equations::Nonlinear).remove(0);
+    let column = liquid_column(&s, 20.0);
+    let weights = seismic::model::TangentWeights { stiffness: 1.0, damping: 2e3, mass: 4e6 };
+    let tangent_at = |model: &Structure, q: &[f64], v: &[f64], a: &[f64]| {
+        let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
+        let (mut r, mut k) = ([0.0; 4], [[0.0; 4]; 4]);
+        packed.evaluate(seismic::model::StateRef { q, v, a }, 0.3, &mut r, Some((weights, &mut k)));
+        (packed.varying_dof(), k)
+    };
+    // The liquid column alone has three DOFs; the paper's spring-mass beside it makes four.
+    let spring = design(&s, 1.0).into_iter().find(|d| d.device().kind() == "spring-mass").unwrap();
+    let column =
+        Structure::new(&s.building, vec![column.absorbers()[0].clone(), spring], Equations::Nonlinear, 9.81).unwrap();
+    for (model, own) in [(&paper, 2), (&column, 2)] {
+        let (varying, k1) =
+            tangent_at(model, &[0.01, 0.02, 0.4, -0.01], &[0.1, -0.2, 1.5, 0.3], &[1.0, 2.0, -3.0, 0.5]);
+        let (_, k2) = tangent_at(model, &[-0.03, 0.05, -1.2, 0.02], &[-0.4, 0.3, -2.5, 0.1], &[-2.0, 0.5, 4.0, -1.0]);
+        assert_eq!(varying, Some(own));
+        let mut changed = 0;
+        for j in 0..4 {
+            for i in 0..4 {
+                if i == own || j == own {
+                    changed += usize::from(k1[j][i] != k2[j][i]);
+                } else {
+                    assert_eq!(k1[j][i].to_bits(), k2[j][i].to_bits(), "entry ({i}, {j})");
+                }
+            }
+        }
+        assert!(changed > 0, "the device's own entries did not change: the states are alike");
+    }
+}
+
+#[test]
+fn condensed_and_whole_tangents_agree_with_the_general_driver() {
+    // One nonlinear device: the fixed-size path condenses the tangent onto its DOF (the paper's
+    // pendulum, which goes over the top under Kobe; a liquid column with head loss). Two: it
+    // eliminates the tangent whole. Against the general driver, separate code.
+    let s = scenario("kobe");
+    let ground = app::load_records(&s).unwrap().remove(0);
+    let paper = structures(&s, &[1.0], Equations::Nonlinear).remove(0);
+    let column = liquid_column(&s, 20.0);
+    let both = paper_and_liquid_column(&s);
+    assert_eq!(seismic::model::Packed::<f64, 4>::new(&[&paper]).unwrap().varying_dof(), Some(2));
+    assert_eq!(seismic::model::Packed::<f64, 3>::new(&[&column]).unwrap().varying_dof(), Some(2));
+    assert_eq!(seismic::model::Packed::<f64, 5>::new(&[&both]).unwrap().varying_dof(), None);
+    for model in [&paper, &column, &both] {
+        let n = app::substeps(model, ground.dt_s(), None);
+        let fixed = alone(model, &ground, n, &s.analysis).unwrap();
+        let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
+        Newmark::new(s.analysis.newmark).integrate(model, &ground, n, &mut rec).unwrap();
+        let general = rec.finish().0;
+        for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
+            assert!((x / y - 1.0).abs() < 1e-9, "{} DOFs: {x} against {y}", model.dof_count());
+        }
+    }
 }
 
 #[test]

@@ -133,7 +133,9 @@ pub trait Device: Debug + Send + Sync {
     /// column-major `n × n`) of a device of this kind with coefficients `c`, computing shared
     /// terms once for both. `T` holds one design per lane (`f64`: one design, with
     /// `c = self.coefficients(at)`); only the kind of `self` is read — never its fields, which
-    /// are lane 0's — so one device dispatches the lanes of several designs.
+    /// are lane 0's — so one device dispatches the lanes of several designs. The tangent
+    /// entries that depend on the state lie in the row and column of its own DOF: the fixed-size
+    /// path keeps the inverse of the rest per step size ([`crate::model::Packed::varying_dof`]).
     fn add_terms<T: Real>(
         &self,
         c: &[T; COEFFICIENTS],

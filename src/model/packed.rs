@@ -6,7 +6,7 @@
 
 use super::device::COEFFICIENTS;
 use super::devices::AnyDevice;
-use super::{Attachment, Model, StateRef, Structure, TangentWeights};
+use super::{Attachment, Device, Model, StateRef, Structure, TangentWeights};
 use crate::lanes::Real;
 
 /// Largest DOF count the fixed-size path is compiled for; larger models take the general one.
@@ -31,6 +31,9 @@ pub struct Packed<T: Real, const N: usize> {
     damping: [[T; N]; N],
     devices: Vec<PackedDevice<T>>,
     linear: bool,
+    /// The one DOF whose tangent row and column change with the state, where exactly one
+    /// device is nonlinear (its own DOF; see [`Packed::varying_dof`]).
+    varying: Option<usize>,
 }
 
 /// True when `a` and `b` have the same DOFs, device kinds, attachments and equations, linear
@@ -69,7 +72,7 @@ impl<T: Real, const N: usize> Packed<T, N> {
                 damping[i][j] = T::from_fn(|l| design(l).building_damping()[(i, j)]);
             }
         }
-        let devices = (0..first.absorbers().len())
+        let devices: Vec<PackedDevice<T>> = (0..first.absorbers().len())
             .map(|d| {
                 let at = first.attachments()[d];
                 PackedDevice {
@@ -79,13 +82,27 @@ impl<T: Real, const N: usize> Packed<T, N> {
                 }
             })
             .collect();
-        Some(Self { floors: nf, floor_masses_kg, stiffness, damping, devices, linear: first.is_linear() })
+        let mut nonlinear = devices.iter().filter(|d| !d.kind.is_linear(d.at.equations));
+        let varying = match (nonlinear.next(), nonlinear.next()) {
+            (Some(d), None) => Some(d.at.own),
+            _ => None,
+        };
+        Some(Self { floors: nf, floor_masses_kg, stiffness, damping, devices, linear: first.is_linear(), varying })
     }
 
     /// True when every device's equations are linear: the tangent is then the same at every
     /// state (for a given step).
     pub fn is_linear(&self) -> bool {
         self.linear
+    }
+
+    /// The DOF whose tangent row and column are the only entries that change with the state,
+    /// where exactly one device is nonlinear: a device's state-dependent tangent entries lie in
+    /// its own DOF's row and column ([`Device::add_terms`](super::Device::add_terms)), so the
+    /// rest of the tangent is the same at every state of a step size. None for a linear model
+    /// and for several nonlinear devices.
+    pub fn varying_dof(&self) -> Option<usize> {
+        self.varying
     }
 
     /// Floor rows of the residual, `M_s (ẍ + a_g) + C_s ẋ + K_s x` (N); device rows zeroed.
@@ -142,6 +159,33 @@ impl<T: Real, const N: usize> Packed<T, N> {
                     d.kind.add_terms_inlined(&d.coefficients, &d.at, s, a_g, Some(&mut r[..]), None);
                 }
             }
+        }
+    }
+}
+
+impl<T: Real, const N: usize> Packed<T, N> {
+    /// [`Packed::evaluate`] with the tangent's row and column of the varying DOF `v`
+    /// ([`Packed::varying_dof`]) only, for a solver that keeps the rest (which does not change
+    /// with the state) from an earlier evaluation: the other entries of `k` are not to be read.
+    #[inline(always)]
+    pub fn evaluate_varying(
+        &self,
+        s: StateRef<T>,
+        a_g: T,
+        r: &mut [T; N],
+        w: TangentWeights,
+        k: &mut [[T; N]; N],
+        v: usize,
+    ) {
+        self.floor_residual(s, a_g, r);
+        for i in 0..N {
+            k[v][i] = T::splat(0.0);
+            k[i][v] = T::splat(0.0);
+        }
+        let flat = k.as_flattened_mut();
+        for d in &self.devices {
+            let tangent = (d.at.own == v).then_some((w, &mut flat[..]));
+            d.kind.add_terms_inlined(&d.coefficients, &d.at, s, a_g, Some(&mut r[..]), tangent);
         }
     }
 }

@@ -101,6 +101,119 @@ impl<T: Real, const N: usize> Factors<T, N> {
     }
 }
 
+/// A tangent whose only state-dependent entries lie in the row and column of one DOF `v`
+/// ([`Packed::varying_dof`]), solved by condensing onto `v`: the inverse `G` of the rest
+/// (the block without row and column `v`) is formed once per step size, and an iteration
+/// forms only `w = G k_·v` and the Schur complement `s = k_vv − k_v· w`, one number. Then
+/// `K x = b` is `x_v = (b_v − k_v· G b) / s`, the rest `G b − w x_v`. This is LU elimination
+/// with `v` last, so its pivots are those of the rest and `s`; the chain of a step is one
+/// division instead of one per DOF.
+#[derive(Debug, Clone, Copy)]
+struct Condensed<T, const N: usize> {
+    dof: usize,
+    /// The rest's DOFs in order (the first `N − 1`), and the largest of their |diagonal|.
+    rest: [usize; N],
+    rest_scale: T,
+    /// `G` over the rest's DOFs (row-major, the first `N − 1` rows and columns); the step (its
+    /// bits) it belongs to.
+    inverse: [[T; N]; N],
+    cached: Option<u64>,
+    /// Row `dof` of the tangent and `w`, over the rest's DOFs, and `1/s`, of the last iteration.
+    row: [T; N],
+    w: [T; N],
+    inverse_pivot: T,
+}
+
+impl<T: Real, const N: usize> Condensed<T, N> {
+    /// Condensing onto `dof`, nothing formed yet.
+    fn new(dof: usize) -> Self {
+        let zero = [T::splat(0.0); N];
+        let mut rest = [dof; N];
+        for (i, r) in (0..N).filter(|&i| i != dof).enumerate() {
+            rest[i] = r;
+        }
+        let z = T::splat(0.0);
+        Self { dof, rest, rest_scale: z, inverse: [zero; N], cached: None, row: zero, w: zero, inverse_pivot: z }
+    }
+
+    /// `G` from tangent `k` (column-major), as the inverse of `k` with row and column `dof`
+    /// replaced by the unit vector times the largest diagonal entry (which keeps "singular"
+    /// relative to the tangent's scale). The mask holds where a lane's rest is singular.
+    fn invert_rest(&mut self, k: &[[T; N]; N]) -> T::Mask {
+        let v = self.dof;
+        let mut rest = *k;
+        let mut scale = T::splat(0.0);
+        for &i in &self.rest[..N - 1] {
+            let d = k[i][i].abs();
+            scale = T::select(d.greater(scale), d, scale);
+        }
+        self.rest_scale = scale;
+        let d = k[v][v].abs();
+        for i in 0..N {
+            rest[v][i] = T::splat(0.0);
+            rest[i][v] = T::splat(0.0);
+        }
+        rest[v][v] = T::select(d.greater(scale), d, scale);
+        let (factors, singular) = Factors::new(&rest);
+        for (j, &dof) in self.rest[..N - 1].iter().enumerate() {
+            let mut e = [T::splat(0.0); N];
+            e[dof] = T::splat(1.0);
+            factors.solve(&mut e);
+            for (i, &row) in self.rest[..N - 1].iter().enumerate() {
+                self.inverse[i][j] = e[row];
+            }
+        }
+        singular
+    }
+
+    /// Condenses tangent `k` (its rest already inverted; only row and column `dof` are read);
+    /// the mask holds where a lane's `s` is not above `1e-14` of the largest diagonal entry.
+    #[inline(always)]
+    fn condense(&mut self, k: &[[T; N]; N]) -> T::Mask {
+        let (v, m) = (self.dof, N - 1);
+        let column = &k[v];
+        for i in 0..m {
+            let mut x = T::splat(0.0);
+            for j in 0..m {
+                x += self.inverse[i][j] * column[self.rest[j]];
+            }
+            self.w[i] = x;
+            self.row[i] = k[self.rest[i]][v];
+        }
+        let mut s = column[v];
+        for i in 0..m {
+            s -= self.row[i] * self.w[i];
+        }
+        self.inverse_pivot = T::splat(1.0) / s;
+        let d = column[v].abs();
+        let scale = T::select(d.greater(self.rest_scale), d, self.rest_scale);
+        !s.abs().greater(T::splat(1e-14) * scale)
+    }
+
+    /// Overwrites `b` with the solution of `K x = b`.
+    #[inline(always)]
+    fn solve(&self, b: &mut [T; N]) {
+        let (v, m) = (self.dof, N - 1);
+        let mut y = [T::splat(0.0); N];
+        for i in 0..m {
+            let mut x = T::splat(0.0);
+            for j in 0..m {
+                x += self.inverse[i][j] * b[self.rest[j]];
+            }
+            y[i] = x;
+        }
+        let mut z = b[v];
+        for i in 0..m {
+            z -= self.row[i] * y[i];
+        }
+        let x_v = z * self.inverse_pivot;
+        for i in 0..m {
+            b[self.rest[i]] = y[i] - self.w[i] * x_v;
+        }
+        b[v] = x_v;
+    }
+}
+
 /// ‖v‖∞ lanewise, and where every entry is finite (a NaN or infinity makes their sum so).
 #[inline(always)]
 fn norm<T: Real, const N: usize>(v: &[T; N]) -> (T, T::Mask) {
@@ -152,6 +265,9 @@ struct Stepper<'m, T: Real, const N: usize, const LINEAR: bool> {
     /// The last factors, and for a linear model the step (its bits) they belong to.
     factors: Factors<T, N>,
     cached: Option<u64>,
+    /// For a nonlinear model with one varying DOF, the tangent condensed onto it (used in
+    /// place of `factors`).
+    condensed: Option<Condensed<T, N>>,
     /// The constants of the last step size.
     constants: Constants<T>,
     /// Per lane, why it failed in the last Newton solve in which any lane failed (None for
@@ -185,7 +301,8 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
     }
 
     /// The residual at trial `q1` (kinematics first) and, when `k` is given and the model is
-    /// nonlinear, the tangent.
+    /// nonlinear, the tangent (only its varying row and column once condensed factors hold the
+    /// rest).
     #[inline(always)]
     fn evaluate(
         &self,
@@ -198,27 +315,36 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
     ) {
         Self::kinematics(c, q1, st);
         let s = StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] };
-        let tangent = k.filter(|_| !LINEAR).map(|k| (c.weights, k));
-        self.model.evaluate(s, a_g, r, tangent);
+        match (k, &self.condensed) {
+            // The rest of the tangent is in the condensed factors already.
+            (Some(k), Some(condensed)) if !LINEAR && condensed.cached == Some(c.step_s.to_bits()) => {
+                self.model.evaluate_varying(s, a_g, r, c.weights, k, condensed.dof)
+            }
+            (k, _) => self.model.evaluate(s, a_g, r, k.filter(|_| !LINEAR).map(|k| (c.weights, k))),
+        }
     }
 
-    /// The factors of the tangent in `k` (a linear model's from the cache).
+    /// Factorises the tangent in `k` (a linear model's from the cache; condensed where the
+    /// model has one varying DOF, its rest's inverse from the cache); the mask holds where a
+    /// lane's tangent is singular.
     #[inline(always)]
-    fn factors(
-        &mut self,
-        c: &Constants<T>,
-        st: &State<T, N>,
-        q1: &[T; N],
-        a_g: T,
-        k: &mut [[T; N]; N],
-    ) -> (&Factors<T, N>, T::Mask) {
+    fn factorise(&mut self, c: &Constants<T>, st: &State<T, N>, q1: &[T; N], a_g: T, k: &mut [[T; N]; N]) -> T::Mask {
         if !LINEAR {
+            if let Some(condensed) = &mut self.condensed {
+                let bits = c.step_s.to_bits();
+                let mut singular = <T::Mask as Mask>::uniform(false);
+                if condensed.cached != Some(bits) {
+                    singular = condensed.invert_rest(k);
+                    condensed.cached = (!singular.some()).then_some(bits);
+                }
+                return singular | condensed.condense(k);
+            }
             let (f, singular) = Factors::new(k);
             self.factors = f;
-            return (&self.factors, singular);
+            return singular;
         }
         if self.cached == Some(c.step_s.to_bits()) {
-            return (&self.factors, <T::Mask as Mask>::uniform(false));
+            return <T::Mask as Mask>::uniform(false);
         }
         let mut r = [T::splat(0.0); N];
         let s = StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] };
@@ -226,7 +352,16 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
         let (f, singular) = Factors::new(k);
         self.factors = f;
         self.cached = (!singular.some()).then_some(c.step_s.to_bits());
-        (&self.factors, singular)
+        singular
+    }
+
+    /// Overwrites `b` with the solution of `K x = b` by the last factorisation.
+    #[inline(always)]
+    fn solve(&self, b: &mut [T; N]) {
+        match &self.condensed {
+            Some(condensed) if !LINEAR => condensed.solve(b),
+            _ => self.factors.solve(b),
+        }
     }
 
     /// Solves one step to the excitation `a_g1` at its end for the lanes in `active`, from the
@@ -262,9 +397,9 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
                 // The tangent at the current iterate (the residual it rewrites is the same).
                 self.evaluate(c, q1, a_g1, st, &mut r, Some(&mut k));
             }
-            let (factors, singular) = self.factors(c, st, q1, a_g1, &mut k);
+            let singular = self.factorise(c, st, q1, a_g1, &mut k);
             fail(singular, &mut failed, &mut done, why, NewtonFailure::Singular { iteration });
-            factors.solve(&mut r);
+            self.solve(&mut r);
             for i in 0..N {
                 q1[i] = T::select(done, q1[i], q1[i] - r[i]);
             }
@@ -410,6 +545,7 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
         settings,
         cached: None,
         factors: Factors { lu: [zero; N], inverse_pivots: zero },
+        condensed: model.varying_dof().map(Condensed::new),
         constants,
         why: T::per_lane(None),
     };
@@ -572,5 +708,92 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
             return failed;
         }
         self.advance(stepper, st, Span { t0: span.t0 + h, h, a_g1: span.a_g1, depth }, active)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Condensed, Factors};
+    use crate::lanes::Mask;
+
+    /// A non-symmetric tangent (column-major) dominated by its diagonal, as Newmark's is, with
+    /// entries from a fixed sequence.
+    fn tangent(seed: u64) -> [[f64; 4]; 4] {
+        let mut x = seed;
+        let mut next = || {
+            x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut k = [[0.0; 4]; 4];
+        for (j, column) in k.iter_mut().enumerate() {
+            for (i, e) in column.iter_mut().enumerate() {
+                *e = if i == j { 10.0 + 5.0 * next() } else { 3.0 * next() };
+            }
+        }
+        k
+    }
+
+    /// max |K x − b| / max |b|: the residual of a solution, an exact check of it.
+    fn residual(k: &[[f64; 4]; 4], x: &[f64; 4], b: &[f64; 4]) -> f64 {
+        let mut worst: f64 = 0.0;
+        for i in 0..4 {
+            let kx: f64 = (0..4).map(|j| k[j][i] * x[j]).sum();
+            worst = worst.max((kx - b[i]).abs());
+        }
+        worst / b.iter().fold(0.0, |m: f64, x| m.max(x.abs()))
+    }
+
+    #[test]
+    fn a_condensed_tangent_solves_as_the_full_elimination_does() {
+        let b = [1.0, -2.0, 0.5, 3.0];
+        for v in 0..4 {
+            let k = tangent(v as u64 + 1);
+            let mut c = Condensed::<f64, 4>::new(v);
+            assert!(!c.invert_rest(&k).some() && !c.condense(&k).some());
+            let mut x = b;
+            c.solve(&mut x);
+            let mut lu = b;
+            Factors::new(&k).0.solve(&mut lu);
+            assert!(residual(&k, &x, &b) < 1e-14, "v = {v}: {x:?}");
+            for (x, y) in x.iter().zip(&lu) {
+                assert!((x - y).abs() <= 1e-14 * y.abs().max(1.0), "v = {v}: {x} against {y}");
+            }
+            // A new state changes row and column v only: condensing again (the rest's inverse
+            // kept) solves the new tangent, and the entries elsewhere are not read.
+            let other = tangent(v as u64 + 10);
+            let mut changed = [[f64::NAN; 4]; 4];
+            for i in 0..4 {
+                changed[v][i] = other[v][i];
+                changed[i][v] = other[i][v];
+            }
+            let mut full = k;
+            for i in 0..4 {
+                full[v][i] = other[v][i];
+                full[i][v] = other[i][v];
+            }
+            assert!(!c.condense(&changed).some());
+            let mut x = b;
+            c.solve(&mut x);
+            assert!(residual(&full, &x, &b) < 1e-14, "v = {v}, new state: {x:?}");
+        }
+    }
+
+    #[test]
+    fn a_singular_condensed_tangent_is_reported() {
+        // Column v a multiple of another: K is singular, its Schur complement on v zero.
+        let v = 2;
+        let mut k = tangent(3);
+        let mut c = Condensed::<f64, 4>::new(v);
+        assert!(!c.invert_rest(&k).some());
+        k[v] = k[0].map(|x| 2.0 * x);
+        for i in 0..4 {
+            k[i][v] = 2.0 * k[i][0];
+        }
+        k[v][v] = 4.0 * k[0][0];
+        assert!(c.condense(&k).some());
+        // And a singular rest, at its inversion.
+        let mut rest = tangent(4);
+        rest[1] = rest[0];
+        assert!(Condensed::<f64, 4>::new(v).invert_rest(&rest).some());
     }
 }
