@@ -11,7 +11,9 @@
 //! `M / (β h²)`, symmetric positive definite; a pivot below `1e-14` of the largest diagonal
 //! entry counts as singular, which fails the Newton step like any other failure (halved when
 //! alone). A linear model's tangent is the same at every state, so its factors are computed
-//! once per step size.
+//! once per step size. A model with one nonlinear device, whose row and column are the only
+//! entries of the tangent that change with the state, has it condensed onto that device's DOF
+//! (`Condensed`): the rest inverted once per step size, one pivot per iteration.
 
 use super::excitation::Excitation;
 use super::newmark::{Newmark, NewmarkSettings};
@@ -111,14 +113,17 @@ impl<T: Real, const N: usize> Factors<T, N> {
 #[derive(Debug, Clone, Copy)]
 struct Condensed<T, const N: usize> {
     dof: usize,
-    /// The rest's DOFs in order (the first `N − 1`), and the largest of their |diagonal|.
+    /// The rest's DOFs in order (the first `N − 1`), and the largest of their |diagonal|;
+    /// where each DOF is among them (`dof`: the last slot).
     rest: [usize; N],
+    slot: [usize; N],
     rest_scale: T,
     /// `G` over the rest's DOFs (row-major, the first `N − 1` rows and columns); the step (its
     /// bits) it belongs to.
     inverse: [[T; N]; N],
     cached: Option<u64>,
-    /// Row `dof` of the tangent and `w`, over the rest's DOFs, and `1/s`, of the last iteration.
+    /// Row `dof` of the tangent and `w` (its last slot −1), over the rest's DOFs, and `1/s`,
+    /// of the last iteration.
     row: [T; N],
     w: [T; N],
     inverse_pivot: T,
@@ -128,12 +133,15 @@ impl<T: Real, const N: usize> Condensed<T, N> {
     /// Condensing onto `dof`, nothing formed yet.
     fn new(dof: usize) -> Self {
         let zero = [T::splat(0.0); N];
-        let mut rest = [dof; N];
+        let (mut rest, mut slot) = ([dof; N], [N - 1; N]);
         for (i, r) in (0..N).filter(|&i| i != dof).enumerate() {
             rest[i] = r;
+            slot[r] = i;
         }
+        let mut w = zero;
+        w[N - 1] = T::splat(-1.0);
         let z = T::splat(0.0);
-        Self { dof, rest, rest_scale: z, inverse: [zero; N], cached: None, row: zero, w: zero, inverse_pivot: z }
+        Self { dof, rest, slot, rest_scale: z, inverse: [zero; N], cached: None, row: zero, w, inverse_pivot: z }
     }
 
     /// `G` from tangent `k` (column-major), as the inverse of `k` with row and column `dof`
@@ -207,10 +215,13 @@ impl<T: Real, const N: usize> Condensed<T, N> {
             z -= self.row[i] * y[i];
         }
         let x_v = z * self.inverse_pivot;
-        for i in 0..m {
-            b[self.rest[i]] = y[i] - self.w[i] * x_v;
+        // Written at the DOFs' own (compile-time) indices, which keeps `b` in registers: stores
+        // at indices known only at run time stalled the next step's vector loads of it. DOF `v`
+        // reads the last slot, where `y` is 0 and `w` is −1: exactly `x_v`.
+        for (i, x) in b.iter_mut().enumerate() {
+            let c = self.slot[i];
+            *x = y[c] - self.w[c] * x_v;
         }
-        b[v] = x_v;
     }
 }
 
