@@ -9,7 +9,7 @@ DataFrames and plain attributes. Units are SI and named in every column and attr
 >>> scenario = seismic.Scenario.load("scenarios/kobe.toml")   # doctest: +SKIP
 >>> result = seismic.run(scenario)                             # doctest: +SKIP
 >>> result.records[0].J1                                       # doctest: +SKIP
-1.0402937479942747
+1.0402937479926158
 
 Long jobs release the GIL, run on all cores (``RAYON_NUM_THREADS`` limits them) and stop on
 Ctrl-C with ``KeyboardInterrupt``. Errors are raised as :class:`SeismicError` subclasses
