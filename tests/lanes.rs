@@ -180,10 +180,11 @@ fn liquid_column(s: &Scenario, head_loss: f64) -> Structure {
     Structure::new(&s.building, vec![Absorber::new(column)], Equations::Nonlinear, 9.81).unwrap()
 }
 
-/// The paper's design with a nonlinear liquid column added on floor 2: two nonlinear devices.
-fn paper_and_liquid_column(s: &Scenario) -> Structure {
+/// The paper's design with a liquid column of head-loss coefficient `head_loss` added on floor
+/// 2 (nonlinear unless it is 0).
+fn paper_and_liquid_column(s: &Scenario, head_loss: f64) -> Structure {
     let mut absorbers = design(s, 1.0);
-    absorbers.extend(liquid_column(s, 20.0).absorbers().iter().cloned());
+    absorbers.extend(liquid_column(s, head_loss).absorbers().iter().cloned());
     Structure::new(&s.building, absorbers, Equations::Nonlinear, 9.81).unwrap()
 }
 
@@ -203,8 +204,7 @@ fn a_nonlinear_device_changes_only_its_own_row_and_column_of_the_tangent() {
     };
     // The liquid column alone has three DOFs; the paper's spring-mass beside it makes four.
     let spring = design(&s, 1.0).into_iter().find(|d| d.device().kind() == "spring-mass").unwrap();
-    let column =
-        Structure::new(&s.building, vec![column.absorbers()[0].clone(), spring], Equations::Nonlinear, 9.81).unwrap();
+    let column = Structure::new(&s.building, vec![column.absorbers()[0], spring], Equations::Nonlinear, 9.81).unwrap();
     for (model, own) in [(&paper, 2), (&column, 2)] {
         let (varying, k1) =
             tangent_at(model, &[0.01, 0.02, 0.4, -0.01], &[0.1, -0.2, 1.5, 0.3], &[1.0, 2.0, -3.0, 0.5]);
@@ -221,7 +221,37 @@ fn a_nonlinear_device_changes_only_its_own_row_and_column_of_the_tangent() {
             }
         }
         assert!(changed > 0, "the device's own entries did not change: the states are alike");
+        // The varying row and column alone, over a tangent of NaN: the same bits as the whole.
+        let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
+        let (q, v, a) = ([-0.03, 0.05, -1.2, 0.02], [-0.4, 0.3, -2.5, 0.1], [-2.0, 0.5, 4.0, -1.0]);
+        let (mut r, mut k) = ([0.0; 4], [[f64::NAN; 4]; 4]);
+        packed.evaluate_varying(seismic::model::StateRef { q: &q, v: &v, a: &a }, 0.3, &mut r, weights, &mut k, own);
+        let (whole_r, whole_k) = {
+            let (mut r, mut k) = ([0.0; 4], [[0.0; 4]; 4]);
+            packed.evaluate(seismic::model::StateRef { q: &q, v: &v, a: &a }, 0.3, &mut r, Some((weights, &mut k)));
+            (r, k)
+        };
+        assert_eq!(r.map(f64::to_bits), whole_r.map(f64::to_bits));
+        for i in 0..4 {
+            assert_eq!(k[own][i].to_bits(), whole_k[own][i].to_bits(), "entry ({i}, {own})");
+            assert_eq!(k[i][own].to_bits(), whole_k[i][own].to_bits(), "entry ({own}, {i})");
+        }
+        assert_eq!(k2, whole_k, "the whole tangent at the second state");
     }
+}
+
+/// Newton iterations of `model`'s run on the fixed-size path at `N` DOFs.
+fn fixed_path_stats<const N: usize>(
+    model: &Structure,
+    ground: &GroundMotion,
+    n: usize,
+    settings: &seismic::solver::NewmarkSettings,
+) -> seismic::solver::IntegrationStats {
+    let packed = seismic::model::Packed::<f64, N>::new(&[model]).unwrap();
+    let mut rec = ResponseRecorder::new(Layout::of(model, 2), N, None);
+    let outcome = seismic::solver::lockstep::integrate(&packed, settings, ground, n, &mut rec).unwrap();
+    assert!(outcome.failures[0].is_none(), "{:?}", outcome.failures);
+    outcome.stats
 }
 
 #[test]
@@ -233,7 +263,7 @@ fn condensed_and_whole_tangents_agree_with_the_general_driver() {
     let ground = app::load_records(&s).unwrap().remove(0);
     let paper = structures(&s, &[1.0], Equations::Nonlinear).remove(0);
     let column = liquid_column(&s, 20.0);
-    let both = paper_and_liquid_column(&s);
+    let both = paper_and_liquid_column(&s, 20.0);
     assert_eq!(seismic::model::Packed::<f64, 4>::new(&[&paper]).unwrap().varying_dof(), Some(2));
     assert_eq!(seismic::model::Packed::<f64, 3>::new(&[&column]).unwrap().varying_dof(), Some(2));
     assert_eq!(seismic::model::Packed::<f64, 5>::new(&[&both]).unwrap().varying_dof(), None);
@@ -241,11 +271,41 @@ fn condensed_and_whole_tangents_agree_with_the_general_driver() {
         let n = app::substeps(model, ground.dt_s(), None);
         let fixed = alone(model, &ground, n, &s.analysis).unwrap();
         let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
-        Newmark::new(s.analysis.newmark).integrate(model, &ground, n, &mut rec).unwrap();
+        let general_stats = Newmark::new(s.analysis.newmark).integrate(model, &ground, n, &mut rec).unwrap();
         let general = rec.finish().0;
         for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
             assert!((x / y - 1.0).abs() < 1e-9, "{} DOFs: {x} against {y}", model.dof_count());
         }
+        // A tangent that is not the iterate's (a stale entry) would still converge, in more
+        // iterations: the counts are the general driver's.
+        let settings = &s.analysis.newmark;
+        let fixed_stats = match model.dof_count() {
+            3 => fixed_path_stats::<3>(model, &ground, n, settings),
+            4 => fixed_path_stats::<4>(model, &ground, n, settings),
+            _ => fixed_path_stats::<5>(model, &ground, n, settings),
+        };
+        assert_eq!(fixed_stats, general_stats, "{} DOFs", model.dof_count());
+    }
+}
+
+#[test]
+fn designs_whose_devices_differ_in_linearity_do_not_share_lanes() {
+    // Both models are nonlinear (the pendulum), but one liquid column is linear (no head loss)
+    // and the other not: condensed onto the pendulum alone, the second's column would keep a
+    // stale tangent entry.
+    let s = scenario("kobe");
+    let ground = app::load_records(&s).unwrap().remove(0);
+    let (linear_column, nonlinear_column) = (paper_and_liquid_column(&s, 0.0), paper_and_liquid_column(&s, 20.0));
+    let n = app::substeps(&linear_column, ground.dt_s(), None);
+    let lanes = app::simulate_lanes(&[&linear_column, &nonlinear_column], &ground, n, &s.analysis).unwrap();
+    assert!(lanes.is_none(), "the two designs were packed into lanes");
+    let records = vec![ground];
+    let bare = Structure::bare(&s.building, 9.81).unwrap();
+    let evaluator = J1Evaluator::new(&bare, &records, &s.analysis, s.storey_height_m);
+    let designs: Vec<Vec<Absorber>> =
+        [&linear_column, &nonlinear_column].iter().map(|m| m.absorbers().to_vec()).collect();
+    for (d, b) in designs.iter().zip(evaluator.evaluate_all(&designs, 0)) {
+        assert_eq!(b.unwrap(), evaluator.evaluate(d, 0).unwrap());
     }
 }
 

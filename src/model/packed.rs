@@ -36,15 +36,20 @@ pub struct Packed<T: Real, const N: usize> {
     varying: Option<usize>,
 }
 
-/// True when `a` and `b` have the same DOFs, device kinds, attachments and equations, linear
-/// or not alike (a liquid column without head loss is linear under the nonlinear equations):
+/// True when `a` and `b` have the same DOFs, device kinds, attachments and equations, each
+/// device linear or not alike (a liquid column without head loss is linear under the nonlinear
+/// equations):
 /// what lets them share lanes.
 fn same_layout(a: &Structure, b: &Structure) -> bool {
     a.floor_count() == b.floor_count()
         && a.equations() == b.equations()
         && a.is_linear() == b.is_linear()
         && a.absorbers().len() == b.absorbers().len()
-        && a.absorbers().iter().zip(b.absorbers()).all(|(x, y)| x.kind() == y.kind())
+        && a.absorbers().iter().zip(b.absorbers()).all(|(x, y)| {
+            // Device by device: which one is nonlinear decides the condensed tangent's DOF, and
+            // a kind's linearity may hang on a value (a liquid column's head loss).
+            x.kind() == y.kind() && x.device().is_linear(a.equations()) == y.device().is_linear(b.equations())
+        })
         && a.attachments().iter().zip(b.attachments()).all(|(x, y)| {
             (x.own, x.floor, x.second, x.gravity_m_s2.to_bits()) == (y.own, y.floor, y.second, y.gravity_m_s2.to_bits())
         })
@@ -142,31 +147,17 @@ impl<T: Real, const N: usize> Packed<T, N> {
         match k {
             Some((w, k)) => {
                 self.floor_tangent(w, k);
-                let flat = k.as_flattened_mut();
-                for d in &self.devices {
-                    d.kind.add_terms_inlined(
-                        &d.coefficients,
-                        &d.at,
-                        s,
-                        a_g,
-                        Some(&mut r[..]),
-                        Some((w, &mut flat[..])),
-                    );
-                }
+                self.device_terms(s, a_g, r, Some((w, k)), |_| true);
             }
-            None => {
-                for d in &self.devices {
-                    d.kind.add_terms_inlined(&d.coefficients, &d.at, s, a_g, Some(&mut r[..]), None);
-                }
-            }
+            None => self.device_terms(s, a_g, r, None, |_| false),
         }
     }
-}
 
-impl<T: Real, const N: usize> Packed<T, N> {
     /// [`Packed::evaluate`] with the tangent's row and column of the varying DOF `v`
     /// ([`Packed::varying_dof`]) only, for a solver that keeps the rest (which does not change
-    /// with the state) from an earlier evaluation: the other entries of `k` are not to be read.
+    /// with the state) from an earlier evaluation: row and column `v` are zeroed and written,
+    /// the varying device also adds into its floor's diagonal entry, and the other entries of
+    /// `k` are not to be read.
     #[inline(always)]
     pub fn evaluate_varying(
         &self,
@@ -182,9 +173,25 @@ impl<T: Real, const N: usize> Packed<T, N> {
             k[v][i] = T::splat(0.0);
             k[i][v] = T::splat(0.0);
         }
-        let flat = k.as_flattened_mut();
+        self.device_terms(s, a_g, r, Some((w, k)), |at| at.own == v);
+    }
+
+    /// Adds every device's residual rows into `r`, and the tangent terms into `k` of the
+    /// devices `tangent_of` picks by their attachment.
+    #[inline(always)]
+    fn device_terms(
+        &self,
+        s: StateRef<T>,
+        a_g: T,
+        r: &mut [T; N],
+        mut k: Option<(TangentWeights, &mut [[T; N]; N])>,
+        tangent_of: impl Fn(&Attachment) -> bool,
+    ) {
         for d in &self.devices {
-            let tangent = (d.at.own == v).then_some((w, &mut flat[..]));
+            let tangent = match &mut k {
+                Some((w, k)) if tangent_of(&d.at) => Some((*w, k.as_flattened_mut())),
+                _ => None,
+            };
             d.kind.add_terms_inlined(&d.coefficients, &d.at, s, a_g, Some(&mut r[..]), tangent);
         }
     }

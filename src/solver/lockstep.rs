@@ -113,10 +113,11 @@ impl<T: Real, const N: usize> Factors<T, N> {
 #[derive(Debug, Clone, Copy)]
 struct Condensed<T, const N: usize> {
     dof: usize,
-    /// The rest's DOFs in order (the first `N − 1`), and the largest of their |diagonal|;
-    /// where each DOF is among them (`dof`: the last slot).
+    /// The rest's DOFs in order (the first `N − 1`).
     rest: [usize; N],
+    /// Where each DOF is among the rest (`dof`: the last slot).
     slot: [usize; N],
+    /// The largest |diagonal entry| of the rest.
     rest_scale: T,
     /// `G` over the rest's DOFs (row-major, the first `N − 1` rows and columns); the step (its
     /// bits) it belongs to.
@@ -336,17 +337,25 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
     }
 
     /// Factorises the tangent in `k` (a linear model's from the cache; condensed where the
-    /// model has one varying DOF, its rest's inverse from the cache); the mask holds where a
-    /// lane's tangent is singular.
+    /// model has one varying DOF, its rest's inverse from the cache, which a singular lane not
+    /// in `active` does not invalidate); the mask holds where a lane's tangent is singular.
     #[inline(always)]
-    fn factorise(&mut self, c: &Constants<T>, st: &State<T, N>, q1: &[T; N], a_g: T, k: &mut [[T; N]; N]) -> T::Mask {
+    fn factorise(
+        &mut self,
+        c: &Constants<T>,
+        st: &State<T, N>,
+        q1: &[T; N],
+        a_g: T,
+        k: &mut [[T; N]; N],
+        active: T::Mask,
+    ) -> T::Mask {
         if !LINEAR {
             if let Some(condensed) = &mut self.condensed {
                 let bits = c.step_s.to_bits();
                 let mut singular = <T::Mask as Mask>::uniform(false);
                 if condensed.cached != Some(bits) {
                     singular = condensed.invert_rest(k);
-                    condensed.cached = (!singular.some()).then_some(bits);
+                    condensed.cached = (!(singular & active).some()).then_some(bits);
                 }
                 return singular | condensed.condense(k);
             }
@@ -362,7 +371,7 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
         self.model.evaluate(s, a_g, &mut r, Some((c.weights, k)));
         let (f, singular) = Factors::new(k);
         self.factors = f;
-        self.cached = (!singular.some()).then_some(c.step_s.to_bits());
+        self.cached = (!(singular & active).some()).then_some(c.step_s.to_bits());
         singular
     }
 
@@ -408,7 +417,7 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
                 // The tangent at the current iterate (the residual it rewrites is the same).
                 self.evaluate(c, q1, a_g1, st, &mut r, Some(&mut k));
             }
-            let singular = self.factorise(c, st, q1, a_g1, &mut k);
+            let singular = self.factorise(c, st, q1, a_g1, &mut k, active);
             fail(singular, &mut failed, &mut done, why, NewtonFailure::Singular { iteration });
             self.solve(&mut r);
             for i in 0..N {
