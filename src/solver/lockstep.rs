@@ -13,7 +13,7 @@
 //! alone). A linear model's tangent is the same at every state, so its factors are computed
 //! once per step size. A model with one nonlinear device, whose row and column are the only
 //! entries of the tangent that change with the state, has it condensed onto that device's DOF
-//! (`Condensed`): the rest inverted once per step size, one pivot per iteration.
+//! (`Condensed`): the rest inverted when the step size changes, one pivot per iteration.
 
 use super::excitation::Excitation;
 use super::newmark::{Newmark, NewmarkSettings};
@@ -105,7 +105,7 @@ impl<T: Real, const N: usize> Factors<T, N> {
 
 /// A tangent whose only state-dependent entries lie in the row and column of one DOF `v`
 /// ([`Packed::varying_dof`]), solved by condensing onto `v`: the inverse `G` of the rest
-/// (the block without row and column `v`) is formed once per step size, and an iteration
+/// (the block without row and column `v`) is formed when the step size changes, and an iteration
 /// forms only `w = G k_·v` and the Schur complement `s = k_vv − k_v· w`, one number. Then
 /// `K x = b` is `x_v = (b_v − k_v· G b) / s`, the rest `G b − w x_v`. This is LU elimination
 /// with `v` last, so its pivots are those of the rest and `s`; the chain of a step is one
