@@ -184,7 +184,7 @@ fn liquid_column(s: &Scenario, head_loss: f64) -> Structure {
 /// 2 (nonlinear unless it is 0).
 fn paper_and_liquid_column(s: &Scenario, head_loss: f64) -> Structure {
     let mut absorbers = design(s, 1.0);
-    absorbers.extend(liquid_column(s, head_loss).absorbers().iter().cloned());
+    absorbers.extend(liquid_column(s, head_loss).absorbers().iter().copied());
     Structure::new(&s.building, absorbers, Equations::Nonlinear, 9.81).unwrap()
 }
 
@@ -205,10 +205,11 @@ fn a_nonlinear_device_changes_only_its_own_row_and_column_of_the_tangent() {
     // The liquid column alone has three DOFs; the paper's spring-mass beside it makes four.
     let spring = design(&s, 1.0).into_iter().find(|d| d.device().kind() == "spring-mass").unwrap();
     let column = Structure::new(&s.building, vec![column.absorbers()[0], spring], Equations::Nonlinear, 9.81).unwrap();
+    let (q, v, a) = ([-0.03, 0.05, -1.2, 0.02], [-0.4, 0.3, -2.5, 0.1], [-2.0, 0.5, 4.0, -1.0]);
     for (model, own) in [(&paper, 2), (&column, 2)] {
         let (varying, k1) =
             tangent_at(model, &[0.01, 0.02, 0.4, -0.01], &[0.1, -0.2, 1.5, 0.3], &[1.0, 2.0, -3.0, 0.5]);
-        let (_, k2) = tangent_at(model, &[-0.03, 0.05, -1.2, 0.02], &[-0.4, 0.3, -2.5, 0.1], &[-2.0, 0.5, 4.0, -1.0]);
+        let (_, k2) = tangent_at(model, &q, &v, &a);
         assert_eq!(varying, Some(own));
         let mut changed = 0;
         for j in 0..4 {
@@ -221,37 +222,32 @@ fn a_nonlinear_device_changes_only_its_own_row_and_column_of_the_tangent() {
             }
         }
         assert!(changed > 0, "the device's own entries did not change: the states are alike");
-        // The varying row and column alone, over a tangent of NaN: the same bits as the whole.
+        // The varying row and column alone, over a tangent of NaN: the same bits as the whole
+        // evaluation's at the second state.
         let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
-        let (q, v, a) = ([-0.03, 0.05, -1.2, 0.02], [-0.4, 0.3, -2.5, 0.1], [-2.0, 0.5, 4.0, -1.0]);
-        let (mut r, mut k) = ([0.0; 4], [[f64::NAN; 4]; 4]);
+        let (mut r, mut k, mut whole_r) = ([0.0; 4], [[f64::NAN; 4]; 4], [0.0; 4]);
         packed.evaluate_varying(seismic::model::StateRef { q: &q, v: &v, a: &a }, 0.3, &mut r, weights, &mut k, own);
-        let (whole_r, whole_k) = {
-            let (mut r, mut k) = ([0.0; 4], [[0.0; 4]; 4]);
-            packed.evaluate(seismic::model::StateRef { q: &q, v: &v, a: &a }, 0.3, &mut r, Some((weights, &mut k)));
-            (r, k)
-        };
+        packed.evaluate(seismic::model::StateRef { q: &q, v: &v, a: &a }, 0.3, &mut whole_r, None);
         assert_eq!(r.map(f64::to_bits), whole_r.map(f64::to_bits));
         for i in 0..4 {
-            assert_eq!(k[own][i].to_bits(), whole_k[own][i].to_bits(), "entry ({i}, {own})");
-            assert_eq!(k[i][own].to_bits(), whole_k[i][own].to_bits(), "entry ({own}, {i})");
+            assert_eq!(k[own][i].to_bits(), k2[own][i].to_bits(), "entry ({i}, {own})");
+            assert_eq!(k[i][own].to_bits(), k2[i][own].to_bits(), "entry ({own}, {i})");
         }
-        assert_eq!(k2, whole_k, "the whole tangent at the second state");
     }
 }
 
-/// Newton iterations of `model`'s run on the fixed-size path at `N` DOFs.
-fn fixed_path_stats<const N: usize>(
+/// Counters and peaks of `model`'s run on the fixed-size path at `N` DOFs.
+fn fixed_path<const N: usize>(
     model: &Structure,
     ground: &GroundMotion,
     n: usize,
     settings: &seismic::solver::NewmarkSettings,
-) -> seismic::solver::IntegrationStats {
+) -> (seismic::solver::IntegrationStats, Peaks) {
     let packed = seismic::model::Packed::<f64, N>::new(&[model]).unwrap();
     let mut rec = ResponseRecorder::new(Layout::of(model, 2), N, None);
     let outcome = seismic::solver::lockstep::integrate(&packed, settings, ground, n, &mut rec).unwrap();
     assert!(outcome.failures[0].is_none(), "{:?}", outcome.failures);
-    outcome.stats
+    (outcome.stats, rec.finish().0)
 }
 
 #[test]
@@ -267,23 +263,22 @@ fn condensed_and_whole_tangents_agree_with_the_general_driver() {
     assert_eq!(seismic::model::Packed::<f64, 4>::new(&[&paper]).unwrap().varying_dof(), Some(2));
     assert_eq!(seismic::model::Packed::<f64, 3>::new(&[&column]).unwrap().varying_dof(), Some(2));
     assert_eq!(seismic::model::Packed::<f64, 5>::new(&[&both]).unwrap().varying_dof(), None);
+    let settings = &s.analysis.newmark;
     for model in [&paper, &column, &both] {
         let n = app::substeps(model, ground.dt_s(), None);
-        let fixed = alone(model, &ground, n, &s.analysis).unwrap();
+        let (fixed_stats, fixed) = match model.dof_count() {
+            3 => fixed_path::<3>(model, &ground, n, settings),
+            4 => fixed_path::<4>(model, &ground, n, settings),
+            _ => fixed_path::<5>(model, &ground, n, settings),
+        };
         let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
-        let general_stats = Newmark::new(s.analysis.newmark).integrate(model, &ground, n, &mut rec).unwrap();
+        let general_stats = Newmark::new(*settings).integrate(model, &ground, n, &mut rec).unwrap();
         let general = rec.finish().0;
         for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
             assert!((x / y - 1.0).abs() < 1e-9, "{} DOFs: {x} against {y}", model.dof_count());
         }
         // A tangent that is not the iterate's (a stale entry) would still converge, in more
         // iterations: the counts are the general driver's.
-        let settings = &s.analysis.newmark;
-        let fixed_stats = match model.dof_count() {
-            3 => fixed_path_stats::<3>(model, &ground, n, settings),
-            4 => fixed_path_stats::<4>(model, &ground, n, settings),
-            _ => fixed_path_stats::<5>(model, &ground, n, settings),
-        };
         assert_eq!(fixed_stats, general_stats, "{} DOFs", model.dof_count());
     }
 }
@@ -294,38 +289,33 @@ fn designs_whose_devices_differ_in_linearity_do_not_share_lanes() {
     // and the other not: condensed onto the pendulum alone, the second's column would keep a
     // stale tangent entry.
     let s = scenario("kobe");
-    let ground = app::load_records(&s).unwrap().remove(0);
     let (linear_column, nonlinear_column) = (paper_and_liquid_column(&s, 0.0), paper_and_liquid_column(&s, 20.0));
-    let n = app::substeps(&linear_column, ground.dt_s(), None);
-    let lanes = app::simulate_lanes(&[&linear_column, &nonlinear_column], &ground, n, &s.analysis).unwrap();
-    assert!(lanes.is_none(), "the two designs were packed into lanes");
-    let records = vec![ground];
-    let bare = Structure::bare(&s.building, 9.81).unwrap();
-    let evaluator = J1Evaluator::new(&bare, &records, &s.analysis, s.storey_height_m);
-    let designs: Vec<Vec<Absorber>> =
-        [&linear_column, &nonlinear_column].iter().map(|m| m.absorbers().to_vec()).collect();
-    for (d, b) in designs.iter().zip(evaluator.evaluate_all(&designs, 0)) {
-        assert_eq!(b.unwrap(), evaluator.evaluate(d, 0).unwrap());
-    }
+    assert_apart_in_lanes(&s, &linear_column, &nonlinear_column);
 }
 
 #[test]
 fn designs_unlike_in_linearity_do_not_share_lanes() {
     // The linear design's factors are formed once a run; a nonlinear lane must not reuse them.
     let s = scenario("kobe");
-    let ground = app::load_records(&s).unwrap().remove(0);
     let (linear, nonlinear) = (liquid_column(&s, 0.0), liquid_column(&s, 20.0));
     assert!(linear.is_linear() && !nonlinear.is_linear());
-    let n = app::substeps(&linear, ground.dt_s(), None);
-    let lanes = app::simulate_lanes(&[&linear, &nonlinear], &ground, n, &s.analysis).unwrap();
+    assert_apart_in_lanes(&s, &linear, &nonlinear);
+}
+
+/// `a` and `b` are not packed into lanes together under `s`'s first record, and the J1
+/// evaluator's batch gives each what it gives the design alone.
+fn assert_apart_in_lanes(s: &Scenario, a: &Structure, b: &Structure) {
+    let ground = app::load_records(s).unwrap().remove(0);
+    let n = app::substeps(a, ground.dt_s(), None);
+    let lanes = app::simulate_lanes(&[a, b], &ground, n, &s.analysis).unwrap();
+    assert!(lanes.is_none(), "the two designs were packed into lanes");
     let records = vec![ground];
     let bare = Structure::bare(&s.building, 9.81).unwrap();
     let evaluator = J1Evaluator::new(&bare, &records, &s.analysis, s.storey_height_m);
-    let designs: Vec<Vec<Absorber>> = [&linear, &nonlinear].iter().map(|m| m.absorbers().to_vec()).collect();
-    for (d, b) in designs.iter().zip(evaluator.evaluate_all(&designs, 0)) {
-        assert_eq!(b.unwrap(), evaluator.evaluate(d, 0).unwrap());
+    let designs: Vec<Vec<Absorber>> = [a, b].iter().map(|m| m.absorbers().to_vec()).collect();
+    for (d, batched) in designs.iter().zip(evaluator.evaluate_all(&designs, 0)) {
+        assert_eq!(batched.unwrap(), evaluator.evaluate(d, 0).unwrap());
     }
-    assert!(lanes.is_none(), "the two designs were packed into lanes");
 }
 
 /// An excitation that counts the mid-step values asked for: one per halved step.

@@ -135,7 +135,7 @@ pub trait Device: Debug + Send + Sync {
     /// `c = self.coefficients(at)`); only the kind of `self` is read — never its fields, which
     /// are lane 0's — so one device dispatches the lanes of several designs. The tangent
     /// entries that depend on the state lie in the row and column of its own DOF: the fixed-size
-    /// path keeps the inverse of the rest per step size ([`crate::model::Packed::varying_dof`]).
+    /// path inverts the rest only when the step size changes ([`crate::model::Packed::varying_dof`]).
     fn add_terms<T: Real>(
         &self,
         c: &[T; COEFFICIENTS],

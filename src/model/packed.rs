@@ -43,7 +43,6 @@ pub struct Packed<T: Real, const N: usize> {
 fn same_layout(a: &Structure, b: &Structure) -> bool {
     a.floor_count() == b.floor_count()
         && a.equations() == b.equations()
-        && a.is_linear() == b.is_linear()
         && a.absorbers().len() == b.absorbers().len()
         && a.absorbers().iter().zip(b.absorbers()).all(|(x, y)| {
             // Device by device: which one is nonlinear decides the condensed tangent's DOF, and

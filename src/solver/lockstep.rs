@@ -58,12 +58,7 @@ impl<T: Real, const N: usize> Factors<T, N> {
     fn new(k: &[[T; N]; N]) -> (Self, T::Mask) {
         let mut lu = *k;
         // The scale of "singular": the largest diagonal entry (NaN makes every pivot fail).
-        let mut scale = T::splat(0.0);
-        for (i, column) in k.iter().enumerate() {
-            let d = column[i].abs();
-            scale = T::select(d.greater(scale), d, scale);
-        }
-        let tiny = T::splat(1e-14) * scale;
+        let tiny = T::splat(1e-14) * largest_diagonal(k, 0..N);
         let mut singular = <T::Mask as Mask>::uniform(false);
         let mut inverse_pivots = [T::splat(0.0); N];
         for col in 0..N {
@@ -151,18 +146,12 @@ impl<T: Real, const N: usize> Condensed<T, N> {
     fn invert_rest(&mut self, k: &[[T; N]; N]) -> T::Mask {
         let v = self.dof;
         let mut rest = *k;
-        let mut scale = T::splat(0.0);
-        for &i in &self.rest[..N - 1] {
-            let d = k[i][i].abs();
-            scale = T::select(d.greater(scale), d, scale);
-        }
-        self.rest_scale = scale;
-        let d = k[v][v].abs();
+        self.rest_scale = largest_diagonal(k, self.rest[..N - 1].iter().copied());
         for i in 0..N {
             rest[v][i] = T::splat(0.0);
             rest[i][v] = T::splat(0.0);
         }
-        rest[v][v] = T::select(d.greater(scale), d, scale);
+        rest[v][v] = larger(k[v][v].abs(), self.rest_scale);
         let (factors, singular) = Factors::new(&rest);
         for (j, &dof) in self.rest[..N - 1].iter().enumerate() {
             let mut e = [T::splat(0.0); N];
@@ -194,9 +183,7 @@ impl<T: Real, const N: usize> Condensed<T, N> {
             s -= self.row[i] * self.w[i];
         }
         self.inverse_pivot = T::splat(1.0) / s;
-        let d = column[v].abs();
-        let scale = T::select(d.greater(self.rest_scale), d, self.rest_scale);
-        !s.abs().greater(T::splat(1e-14) * scale)
+        !s.abs().greater(T::splat(1e-14) * larger(column[v].abs(), self.rest_scale))
     }
 
     /// Overwrites `b` with the solution of `K x = b`.
@@ -226,13 +213,25 @@ impl<T: Real, const N: usize> Condensed<T, N> {
     }
 }
 
+/// `a` where it is greater than `b`, else `b`, lanewise (`b` where `a` is NaN).
+#[inline(always)]
+fn larger<T: Real>(a: T, b: T) -> T {
+    T::select(a.greater(b), a, b)
+}
+
+/// The largest |diagonal entry| of `k` over the DOFs `dofs`, lanewise (a NaN one is skipped,
+/// and then fails the pivot test it scales).
+#[inline(always)]
+fn largest_diagonal<T: Real, const N: usize>(k: &[[T; N]; N], dofs: impl Iterator<Item = usize>) -> T {
+    dofs.fold(T::splat(0.0), |m, i| larger(k[i][i].abs(), m))
+}
+
 /// ‖v‖∞ lanewise, and where every entry is finite (a NaN or infinity makes their sum so).
 #[inline(always)]
 fn norm<T: Real, const N: usize>(v: &[T; N]) -> (T, T::Mask) {
     let (mut m, mut sum) = (T::splat(0.0), T::splat(0.0));
     for &x in v {
-        let a = x.abs();
-        m = T::select(a.greater(m), a, m);
+        m = larger(x.abs(), m);
         sum += x;
     }
     (m, sum.finite())
@@ -337,25 +336,17 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
     }
 
     /// Factorises the tangent in `k` (a linear model's from the cache; condensed where the
-    /// model has one varying DOF, its rest's inverse from the cache, which a singular lane not
-    /// in `active` does not invalidate); the mask holds where a lane's tangent is singular.
+    /// model has one varying DOF, its rest's inverse from the cache); the mask holds where a
+    /// lane's tangent is singular.
     #[inline(always)]
-    fn factorise(
-        &mut self,
-        c: &Constants<T>,
-        st: &State<T, N>,
-        q1: &[T; N],
-        a_g: T,
-        k: &mut [[T; N]; N],
-        active: T::Mask,
-    ) -> T::Mask {
+    fn factorise(&mut self, c: &Constants<T>, st: &State<T, N>, q1: &[T; N], a_g: T, k: &mut [[T; N]; N]) -> T::Mask {
         if !LINEAR {
             if let Some(condensed) = &mut self.condensed {
                 let bits = c.step_s.to_bits();
                 let mut singular = <T::Mask as Mask>::uniform(false);
                 if condensed.cached != Some(bits) {
                     singular = condensed.invert_rest(k);
-                    condensed.cached = (!(singular & active).some()).then_some(bits);
+                    condensed.cached = (!singular.some()).then_some(bits);
                 }
                 return singular | condensed.condense(k);
             }
@@ -371,7 +362,7 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
         self.model.evaluate(s, a_g, &mut r, Some((c.weights, k)));
         let (f, singular) = Factors::new(k);
         self.factors = f;
-        self.cached = (!(singular & active).some()).then_some(c.step_s.to_bits());
+        self.cached = (!singular.some()).then_some(c.step_s.to_bits());
         singular
     }
 
@@ -417,7 +408,7 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
                 // The tangent at the current iterate (the residual it rewrites is the same).
                 self.evaluate(c, q1, a_g1, st, &mut r, Some(&mut k));
             }
-            let singular = self.factorise(c, st, q1, a_g1, &mut k, active);
+            let singular = self.factorise(c, st, q1, a_g1, &mut k);
             fail(singular, &mut failed, &mut done, why, NewtonFailure::Singular { iteration });
             self.solve(&mut r);
             for i in 0..N {
