@@ -19,6 +19,7 @@ fn add(dir: &Path, files: &mut Vec<std::path::PathBuf>) {
 fn main() {
     let mut files = Vec::new();
     add(Path::new("src"), &mut files);
+    add(Path::new("crates/seismic-core/src"), &mut files);
     files.push("Cargo.lock".into());
     files.push("build.rs".into());
     files.sort();
@@ -30,6 +31,7 @@ fn main() {
     let id: String = h.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect();
     println!("cargo:rustc-env=SEISMIC_BUILD_ID={id}");
     println!("cargo:rerun-if-changed=src");
+    println!("cargo:rerun-if-changed=crates/seismic-core/src");
     println!("cargo:rerun-if-changed=Cargo.lock");
     println!("cargo:rerun-if-changed=build.rs");
 }

@@ -1,8 +1,11 @@
 //! seismic: time-history simulation of buildings fitted with dynamic vibration absorbers
 //! (a pendulum and a spring-mass on a shear building), with the paper's J1 index.
 //!
-//! Layers, each depending only on those below: [`app`] → [`design`], [`metrics`] →
-//! [`solver`] → [`model`] → [`record`]. The solver and model never see TOML or output.
+//! The physics and numerics live in the `seismic-core` crate (re-exported here under the same
+//! module names); this crate adds scenarios (TOML → typed settings, [`scenario`]), the jobs both
+//! the binary and the Python module run ([`app`], [`sweep`], [`validate`]) and their outputs
+//! ([`output`]). Layers, each depending only on those below: [`app`] → [`design`],
+//! [`metrics`] → [`solver`] → [`model`] → [`record`].
 //!
 //! ```
 //! use std::path::Path;
@@ -32,27 +35,14 @@
 // and the checks write `!(x <= limit)` so that NaN is refused along with out-of-range values.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod accuracy;
 pub mod app;
-pub mod design;
-pub mod error;
-pub mod input;
-pub mod interrupt;
-pub mod lanes;
-pub mod metrics;
-pub mod model;
-pub mod numbers;
 pub mod output;
-pub mod plausibility;
-pub mod record;
 pub mod scenario;
-pub mod signal;
-pub mod solver;
-pub mod spectrum;
 pub mod sweep;
 pub mod validate;
 
-pub use error::{Error, Result};
-pub mod frf;
-pub mod generate;
-pub mod identify;
+pub use seismic_core::{
+    accuracy, design, error, frf, generate, identify, input, interrupt, lanes, metrics, model, numbers, plausibility,
+    record, signal, solver, spectrum,
+};
+pub use seismic_core::{Error, Result};

@@ -2,7 +2,7 @@
 //! the one call that steps a model by the scenario's integrator.
 
 use super::*;
-use crate::lanes::{F64x4, Real};
+use crate::lanes::{with_lanes, Real, WithLanes};
 use crate::metrics::LanePeaks;
 use crate::model::packed::{with_dofs, Packed, WithDofs};
 use crate::solver::{lockstep, IntegrationError, NewmarkSettings};
@@ -140,32 +140,25 @@ struct Lanes<'a> {
     response_floor: usize,
 }
 
-impl Lanes<'_> {
-    /// The designs stepped in lanes of `T` ([`F64x4`], or `Avx4` where the CPU has AVX2, or
-    /// `Avx8` for more than four where it has AVX-512: the same bits). `Avx4` and `Avx8` are
-    /// made here only once the CPU is known to have them.
-    fn step<T: Real, const N: usize>(self) -> Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>> {
-        let packed = Packed::<T, N>::new(self.models)?;
-        let mut rec = LanePeaks::<T>::new(Layout::of(self.models[0], self.response_floor), N);
-        Some(lockstep::integrate(&packed, self.settings, self.ground, self.substeps, &mut rec).map(|outcome| {
-            let peaks = rec.finish();
-            (0..self.models.len()).map(|l| outcome.failures[l].is_none().then(|| peaks[l].clone())).collect()
-        }))
-    }
-}
-
 impl WithDofs for Lanes<'_> {
     type Output = Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>>;
     fn call<const N: usize>(self) -> Self::Output {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if self.models.len() > F64x4::LANES && crate::lanes::avx512() {
-                return self.step::<crate::lanes::Avx8, N>();
-            }
-            if crate::lanes::avx2() {
-                return self.step::<crate::lanes::Avx4, N>();
-            }
-        }
-        self.step::<F64x4, N>()
+        with_lanes(self.models.len(), LanesOf::<N>(self))
+    }
+}
+
+/// [`Lanes`] at `N` DOFs, stepped in the lane type [`with_lanes`] picks for the CPU.
+struct LanesOf<'a, const N: usize>(Lanes<'a>);
+
+impl<const N: usize> WithLanes for LanesOf<'_, N> {
+    type Output = Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>>;
+    fn call<T: Real>(self) -> Self::Output {
+        let l = self.0;
+        let packed = Packed::<T, N>::new(l.models)?;
+        let mut rec = LanePeaks::<T>::new(Layout::of(l.models[0], l.response_floor), N);
+        Some(lockstep::integrate(&packed, l.settings, l.ground, l.substeps, &mut rec).map(|outcome| {
+            let peaks = rec.finish();
+            (0..l.models.len()).map(|i| outcome.failures[i].is_none().then(|| peaks[i].clone())).collect()
+        }))
     }
 }

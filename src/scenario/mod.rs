@@ -182,6 +182,19 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// What `seismic identify` starts from: this scenario's building, absorbers and design.
+    pub fn identify_subject(&self) -> crate::identify::Subject<'_> {
+        crate::identify::Subject {
+            name: &self.name,
+            path: &self.path,
+            building: &self.building,
+            absorbers: &self.absorbers,
+            gravity_m_s2: self.analysis.gravity_m_s2,
+            response_floor: self.analysis.response_floor,
+            design: &self.design,
+        }
+    }
+
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self> {
         let text = crate::input::read_text(path, MAX_SCENARIO_BYTES).map_err(|m| scenario_error(path, m))?;

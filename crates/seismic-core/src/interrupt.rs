@@ -4,8 +4,7 @@
 //! [`CHECK_EVERY`] steps and fail with
 //! [`IntegrationError::Interrupted`](crate::solver::IntegrationError::Interrupted); the
 //! optimisers stop their generations and the spectra their periods. Such cut-short results are
-//! never written: [`OutputDir::commit`](crate::output::OutputDir::commit) and a sweep's journal
-//! refuse them. Threads without a flag (tests) are never interrupted.
+//! never written: the `seismic` crate's output folders and a sweep's journal refuse them. Threads without a flag (tests) are never interrupted.
 
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicBool, Ordering};

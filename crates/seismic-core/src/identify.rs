@@ -8,12 +8,11 @@
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
 
-use crate::design::{Designer, Tuning};
+use crate::design::{AbsorberSpec, DesignSettings, Designer, Tuning};
 use crate::error::{Error, Result};
 use crate::frf::FrequencyResponse;
 use crate::model::LinearSystem;
 use crate::model::{Building, Equations, Structure};
-use crate::scenario::Scenario;
 
 /// A parameter `[identify] fit` may name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -175,10 +174,30 @@ pub fn read_measurement(path: &std::path::Path, s: &Settings) -> Result<Measurem
     Ok(Measurement { dt_s, base_m_s2: base, floor_m_s2: floor })
 }
 
+/// What an identification starts from (what a scenario gives): the bare building, the absorbers
+/// to design on it and how, and the file named in errors.
+#[derive(Debug, Clone, Copy)]
+pub struct Subject<'a> {
+    /// Name of the scenario (reported in [`Identification::scenario`]).
+    pub name: &'a str,
+    /// The scenario's file, named in errors.
+    pub path: &'a std::path::Path,
+    /// The bare building (its modal damping ratios are the initial ones).
+    pub building: &'a Building,
+    /// The absorbers, designed as `seismic design` would (their tunings are the initial ones).
+    pub absorbers: &'a [AbsorberSpec],
+    /// Gravity, m/s².
+    pub gravity_m_s2: f64,
+    /// Floor whose response the design targets, 1-based.
+    pub response_floor: usize,
+    /// The optimiser and cost settings of the design.
+    pub design: &'a DesignSettings,
+}
+
 /// The model's parameters: the absorbers' tunings and the building's damping ratios.
 #[derive(Debug, Clone)]
 struct Model<'a> {
-    scenario: &'a Scenario,
+    subject: &'a Subject<'a>,
     tunings: Vec<Tuning>,
     damping: Vec<f64>,
 }
@@ -206,15 +225,14 @@ impl Model<'_> {
 
     /// The bare building with these modal damping ratios.
     fn building(&self) -> Result<Building> {
-        let b = &self.scenario.building;
+        let b = self.subject.building;
         Building::new(b.masses_kg().to_vec(), b.storey_stiffness_n_per_m().to_vec(), self.damping.clone())
     }
 
     /// The designed absorbers of these parameters on `building`.
     fn absorbers_on(&self, building: &Building) -> Result<Vec<crate::design::DesignedAbsorber>> {
-        let s = self.scenario;
-        let a = &s.analysis;
-        let designer = Designer::new(building, &s.absorbers, a.gravity_m_s2, a.response_floor, &s.design)?;
+        let s = self.subject;
+        let designer = Designer::new(building, s.absorbers, s.gravity_m_s2, s.response_floor, s.design)?;
         Ok(designer.fixed_design(&self.tunings, crate::design::TuningName::Manual)?.absorbers)
     }
 
@@ -227,7 +245,7 @@ impl Model<'_> {
     fn curve(&self, floor: usize, freqs: &[f64]) -> Result<Vec<f64>> {
         let building = self.building()?;
         let absorbers = self.absorbers_on(&building)?.iter().map(|d| d.absorber).collect();
-        let structure = Structure::new(&building, absorbers, Equations::Linear, self.scenario.analysis.gravity_m_s2)?;
+        let structure = Structure::new(&building, absorbers, Equations::Linear, self.subject.gravity_m_s2)?;
         Ok(FrequencyResponse::new(LinearSystem::at_rest(&structure), floor - 1).curve(freqs))
     }
 }
@@ -290,9 +308,9 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Fit<'_> {
 }
 
 /// Identifies the parameters of `[identify] fit` from `m`.
-pub fn identify(scenario: &Scenario, s: &Settings, m: &Measurement) -> Result<Identification> {
+pub fn identify(subject: &Subject, s: &Settings, m: &Measurement) -> Result<Identification> {
     let fail =
-        |message: String| Error::Scenario { path: scenario.path.clone(), message: format!("identify: {message}") };
+        |message: String| Error::Scenario { path: subject.path.to_path_buf(), message: format!("identify: {message}") };
     if s.fit.is_empty() {
         return Err(fail("[identify] fit names nothing to fit (the scenario has no absorbers?)".into()));
     }
@@ -346,14 +364,18 @@ pub fn identify(scenario: &Scenario, s: &Settings, m: &Measurement) -> Result<Id
             s.band_hz.0, s.band_hz.1
         )));
     }
-    let a = &scenario.analysis;
-    let designer =
-        Designer::new(&scenario.building, &scenario.absorbers, a.gravity_m_s2, a.response_floor, &scenario.design)?;
-    let design = designer.design(&|i| scenario.absorbers[i].tuning, None)?;
+    let designer = Designer::new(
+        subject.building,
+        subject.absorbers,
+        subject.gravity_m_s2,
+        subject.response_floor,
+        subject.design,
+    )?;
+    let design = designer.design(&|i| subject.absorbers[i].tuning, None)?;
     let model = Model {
-        scenario,
+        subject,
         tunings: design.absorbers.iter().map(|d| d.tuning).collect(),
-        damping: scenario.building.damping_ratios().to_vec(),
+        damping: subject.building.damping_ratios().to_vec(),
     };
     let freqs: Vec<f64> = in_band.iter().map(|&k| est.frequencies_hz[k]).collect();
     let measured: Vec<f64> = est.h1.iter().map(|h| h.norm()).collect();
@@ -435,7 +457,7 @@ pub fn identify(scenario: &Scenario, s: &Settings, m: &Measurement) -> Result<Id
         }
     }
     Ok(Identification {
-        scenario: scenario.name.clone(),
+        scenario: subject.name.to_string(),
         warnings,
         settings: s.clone(),
         model_initial: model.curve(s.floor, &est.frequencies_hz)?,

@@ -142,14 +142,14 @@ pub const BUILT_IN: [BuiltIn; 2] = [
         file: "RSN6_IMPVALL.I_I-ELC180.AT2",
         column: 1,
         description: "Imperial Valley 1940, El Centro Array #9, 180 (N-S), PEER NGA-West2 RSN6",
-        text: include_str!("../../ground_motions/RSN6_IMPVALL.I_I-ELC180.AT2"),
+        text: include_str!("../../../../ground_motions/RSN6_IMPVALL.I_I-ELC180.AT2"),
     },
     BuiltIn {
         name: "kobe",
         file: "kobe_1995_jma_ns_ew.txt",
         column: 1,
         description: "Hyogo-ken Nanbu (Kobe) 1995, JMA Kobe: column 1 N-S, column 2 E-W",
-        text: include_str!("../../ground_motions/kobe_1995_jma_ns_ew.txt"),
+        text: include_str!("../../../../ground_motions/kobe_1995_jma_ns_ew.txt"),
     },
 ];
 

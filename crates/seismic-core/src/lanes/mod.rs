@@ -490,6 +490,32 @@ pub fn width() -> usize {
     }
 }
 
+/// A computation generic over the lane type, run by [`with_lanes`].
+pub trait WithLanes {
+    /// What the computation gives.
+    type Output;
+    /// Runs with lane type `T`.
+    fn call<T: Real>(self) -> Self::Output;
+}
+
+/// Runs `f` with the lane type for `designs` designs on this CPU: `Avx8` (eight lanes in an
+/// AVX-512 register) for more than four where the CPU has AVX-512F, `Avx4` (one AVX register)
+/// where it has AVX2, else the portable [`F64x4`]; all give the same bits. The AVX types are
+/// made only here, once the CPU is known to have them.
+pub fn with_lanes<F: WithLanes>(designs: usize, f: F) -> F::Output {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if designs > F64x4::LANES && avx512() {
+            return f.call::<Avx8>();
+        }
+        if avx2() {
+            return f.call::<Avx4>();
+        }
+    }
+    let _ = designs;
+    f.call::<F64x4>()
+}
+
 /// Runs `f` with the lane kernels' default-build copies on this thread even where the CPU has
 /// AVX2: what lets a test check that both copies give the same bits.
 pub fn portable<R>(f: impl FnOnce() -> R) -> R {
