@@ -7,29 +7,8 @@
 //! ([`output`]). Layers, each depending only on those below: [`app`] → [`design`],
 //! [`metrics`] → [`solver`] → [`model`] → [`record`].
 //!
-//! ```
-//! use std::path::Path;
-//! use seismic::scenario::Scenario;
-//!
-//! // The paper's building (the defaults) with a fixed-points pendulum, under built-in Kobe.
-//! let toml = r#"
-//!     name = "example"
-//!     [[absorbers]]
-//!     kind = "pendulum"
-//!     floor = 2
-//!     mode = 1
-//!     mass_ratio = 0.12
-//!     [[records]]
-//!     file = "kobe"
-//!     [analysis]
-//!     pendulum = "linear"
-//! "#;
-//! let scenario = Scenario::parse(toml, Path::new("example.toml")).unwrap();
-//! let report = seismic::app::run(&scenario).unwrap();
-//! // Den Hartog: f = 1 / (1 + μ).
-//! assert!((report.absorbers[0].tuning.frequency_ratio - 1.0 / 1.12).abs() < 1e-12);
-//! assert!(report.records[0].performance.j1 < 1.0);
-//! ```
+//! Examples: the book's chapter "From Rust" (`docs/src/rust.md`), whose code runs as this
+//! crate's doc-tests.
 
 // The numerical kernels index several arrays of one length by one DOF, lane or frequency index,
 // and the checks write `!(x <= limit)` so that NaN is refused along with out-of-range values.
@@ -46,3 +25,8 @@ pub use seismic_core::{
     record, signal, solver, spectrum,
 };
 pub use seismic_core::{Error, Result};
+
+/// The book's "From Rust" chapter, so that its examples run as doc-tests.
+#[doc = include_str!("../docs/src/rust.md")]
+#[cfg(doctest)]
+pub struct BookFromRust;

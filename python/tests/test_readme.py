@@ -1,4 +1,4 @@
-"""The README's "From Python" example runs as it stands and prints the CLI's J1."""
+"""The book's "From Python" example (docs/src/python.md) runs as it stands and prints the CLI's J1."""
 
 import json
 import os
@@ -9,8 +9,8 @@ import sys
 
 
 def readme_example(repo):
-    text = (repo / "README.md").read_text()
-    section = text.split("## From Python", 1)[1]
+    text = (repo / "docs" / "src" / "python.md").read_text()
+    section = text.split("# From Python", 1)[1]
     return re.search(r"```python\n(.*?)```", section, re.S).group(1)
 
 
