@@ -173,13 +173,16 @@ fn a_file_that_reads_two_ways_is_refused_asking_for_its_format() {
     assert!(err.to_string().contains("give format = \"time-value\""), "{err}");
     // Told the format, it reads either way.
     use seismic::record::RecordFormat;
-    let as_time =
-        parse_record(text, "f.txt", &ReadOptions { format: RecordFormat::TimeValue, ..ReadOptions::default() });
+    let as_time = parse_record(
+        text,
+        "f.txt",
+        &ReadOptions { format: RecordFormat::named("time-value").unwrap(), ..ReadOptions::default() },
+    );
     assert!((as_time.unwrap().pga_m_s2() - 0.2 * G_TO_M_S2).abs() < 1e-15);
     let as_columns = parse_record(
         text,
         "f.txt",
-        &ReadOptions { format: RecordFormat::Columns, dt_s: Some(0.01), ..ReadOptions::default() },
+        &ReadOptions { format: RecordFormat::named("columns").unwrap(), dt_s: Some(0.01), ..ReadOptions::default() },
     );
     assert!((as_columns.unwrap().pga_m_s2() - 0.03 * G_TO_M_S2).abs() < 1e-15);
 }

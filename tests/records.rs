@@ -166,7 +166,7 @@ fn readers_cope_with_real_world_layouts() {
     let g = parse_record(
         cols,
         "cols.txt",
-        &ReadOptions { column: Some(2), format: RecordFormat::Columns, ..ReadOptions::default() },
+        &ReadOptions { column: Some(2), format: RecordFormat::named("columns").unwrap(), ..ReadOptions::default() },
     )
     .unwrap();
     assert_eq!(g.samples_m_s2(), &[2.0, 4.0]);

@@ -5,7 +5,7 @@ use seismic::record::{parse_record, ReadOptions, RecordFormat};
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
-    let options = ReadOptions { format: RecordFormat::At2, ..ReadOptions::default() };
+    let options = ReadOptions { format: RecordFormat::named("at2").unwrap(), ..ReadOptions::default() };
     if let Ok(g) = parse_record(&text, "fuzz.AT2", &options) {
         assert!(g.dt_s() > 0.0 && g.samples_m_s2().iter().all(|a| a.is_finite()));
     }

@@ -7,7 +7,7 @@ use seismic::record::{parse_record, AccelerationUnits, ReadOptions, RecordFormat
 fuzz_target!(|data: &[u8]| {
     let Some((&selector, rest)) = data.split_first() else { return };
     let text = String::from_utf8_lossy(rest);
-    let format = [RecordFormat::Auto, RecordFormat::Columns, RecordFormat::TimeValue][usize::from(selector % 3)];
+    let format = [RecordFormat::named("auto").unwrap(), RecordFormat::named("columns").unwrap(), RecordFormat::named("time-value").unwrap()][usize::from(selector % 3)];
     let options = ReadOptions {
         format,
         // None (the default column), or columns 1 to 3.

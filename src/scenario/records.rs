@@ -484,7 +484,7 @@ pub(crate) fn record(
     if r.column == Some(0) {
         return Err("column = 0: columns are counted from 1".into());
     }
-    let format = r.format.unwrap_or(RecordFormat::Auto);
+    let format = r.format.unwrap_or(RecordFormat::AUTO);
     let column = r.column.or(builtin.map(|b| b.column));
     let name = r.name.unwrap_or_else(|| default_record_name(&file));
     check_name("name", &name)?;

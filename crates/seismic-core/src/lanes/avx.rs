@@ -11,7 +11,7 @@
 //! test): what makes the `unsafe` calls below sound. A zero `Avx4` (`Default`, for work
 //! spaces) can be made on any CPU.
 
-use super::{Mask, Real};
+use super::real::{Build, Mask, Real};
 use std::arch::x86_64::*;
 use std::fmt::Debug;
 use std::ops::{
@@ -132,7 +132,7 @@ fn compare<const P: i32>(a: Avx4, b: Avx4) -> AvxMask4 {
 impl Real for Avx4 {
     type Mask = AvxMask4;
     const LANES: usize = 4;
-    const BUILD: super::Build = super::Build::Avx2;
+    const BUILD: Build = Build::Avx2;
     type PerLane<U: Copy> = [U; 4];
     #[inline(always)]
     fn per_lane<U: Copy>(u: U) -> [U; 4] {

@@ -11,7 +11,7 @@
 //! the `unsafe` calls below sound. A zero `Avx8` (`Default`, for work spaces) can be made and
 //! printed on any CPU.
 
-use super::{Mask, Real};
+use super::real::{Build, Mask, Real};
 use std::arch::x86_64::*;
 use std::fmt::Debug;
 use std::ops::{
@@ -159,7 +159,7 @@ fn compare<const P: i32>(a: Avx8, b: Avx8) -> AvxMask8 {
 impl Real for Avx8 {
     type Mask = AvxMask8;
     const LANES: usize = 8;
-    const BUILD: super::Build = super::Build::Avx512;
+    const BUILD: Build = Build::Avx512;
     type PerLane<U: Copy> = [U; 8];
     #[inline(always)]
     fn per_lane<U: Copy>(u: U) -> [U; 8] {

@@ -5,7 +5,7 @@ use super::units::{in_text, unknown_slashed, Stated};
 use super::{check_count, parse_number, AccelerationUnits, Raw};
 
 /// Reads an AT2 file.
-pub(super) fn parse(text: &str) -> Result<Raw, String> {
+fn parse(text: &str) -> Result<Raw, String> {
     let lines: Vec<&str> = text.lines().collect();
     let header_line =
         lines.iter().position(|l| l.to_ascii_uppercase().contains("NPTS")).ok_or("no NPTS line in the AT2 header")?;
@@ -83,4 +83,26 @@ fn npts_dt(line: &str) -> Option<(usize, f64)> {
     let n = nums.next()?.parse::<usize>().ok()?;
     let d = nums.next()?.parse::<f64>().ok()?;
     Some((n, d))
+}
+
+/// `format = "at2"`: recognised by `NPTS` in one of the first four lines (not a comment).
+pub(super) struct At2;
+
+impl super::format::Format for At2 {
+    fn name(&self) -> &'static str {
+        "at2"
+    }
+
+    fn sniff(&self, head: &[&str]) -> bool {
+        head.iter().take(4).any(|l| l.to_ascii_uppercase().contains("NPTS") && !l.trim_start().starts_with(['#', '%']))
+    }
+
+    fn read(&self, text: &str, _options: &super::ReadOptions) -> Result<Raw, String> {
+        parse(text)
+    }
+
+    /// The three free lines before `NPTS`.
+    fn free_text<'a>(&self, text: &'a str) -> Vec<&'a str> {
+        text.lines().take(3).collect()
+    }
 }

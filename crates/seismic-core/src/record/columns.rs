@@ -3,11 +3,12 @@
 //! time column.
 
 use super::units::{in_text, mentions, unknown_slashed, Stated};
-use super::{parse_number, AccelerationUnits, Raw, ReadOptions, RecordFormat, MAX_SAMPLES};
+use super::{parse_number, AccelerationUnits, Raw, ReadOptions, MAX_SAMPLES};
 
-/// Reads a column file as `format` says (`Auto`: a time column where a header names one; a
-/// first column that rises like a time with no header saying so is refused, asking for `format`).
-pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> Result<Raw, String> {
+/// Reads a column file, its first column time or not as `time_column` says (None: a time column
+/// where a header names one; a first column that rises like a time with no header saying so is
+/// refused, asking for `format`).
+fn parse(text: &str, options: &ReadOptions, time_column: Option<bool>) -> Result<Raw, String> {
     let mut dt_stated: Option<(usize, f64)> = None;
     let mut header: Option<Vec<String>> = None;
     let mut comment_names: Option<Vec<String>> = None;
@@ -123,10 +124,9 @@ pub(super) fn parse(text: &str, options: &ReadOptions, format: RecordFormat) -> 
     let names_of = header.clone().or_else(|| comment_names.clone());
     let time_named = names_of.as_ref().and_then(|h| h.first()).is_some_and(|f| is_time_name(f));
     let rising = rows >= 3 && w >= 2 && (1..rows).all(|r| at(r, 0) > at(r - 1, 0));
-    let has_time = match format {
-        RecordFormat::TimeValue => true,
-        RecordFormat::Columns => false,
-        _ if time_named => true,
+    let has_time = match time_column {
+        Some(given) => given,
+        None if time_named => true,
         _ if rising => {
             return Err(
                 "the first column rises like a time column, but no header names it time: give format = \"time-value\" (time, then acceleration) or format = \"columns\" (every column a series)"
@@ -333,4 +333,39 @@ pub(super) fn uniform_step(times: &[f64]) -> Result<f64, String> {
         }
     }
     Ok((times[times.len() - 1] - times[0]) / (times.len() - 1) as f64)
+}
+
+/// `format = "auto"`, `"columns"` or `"time-value"`: a column file, whose time column is
+/// recognised from its header, absent or first; no header identifies one.
+pub(super) struct Columns {
+    name: &'static str,
+    /// Whether the first column is time (None: as the header says).
+    time_column: Option<bool>,
+}
+
+impl Columns {
+    /// `format = "auto"`: a time column where a header names one.
+    pub(super) const AUTO: Self = Self { name: "auto", time_column: None };
+    /// `format = "columns"`: every column a series.
+    pub(super) const PLAIN: Self = Self { name: "columns", time_column: Some(false) };
+    /// `format = "time-value"`: the first column time in s.
+    pub(super) const TIME_VALUE: Self = Self { name: "time-value", time_column: Some(true) };
+}
+
+impl super::format::Format for Columns {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+
+    fn sniff(&self, _head: &[&str]) -> bool {
+        false
+    }
+
+    fn read(&self, text: &str, options: &ReadOptions) -> Result<Raw, String> {
+        parse(text, options, self.time_column)
+    }
+
+    fn free_text<'a>(&self, text: &'a str) -> Vec<&'a str> {
+        super::format::lines_before_numbers(text)
+    }
 }

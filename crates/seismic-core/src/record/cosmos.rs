@@ -8,7 +8,7 @@ use super::units::parse_token;
 use super::{check_count, AccelerationUnits, Raw, StatedPeak};
 
 /// Reads a COSMOS V1 or V2 file (the first series in it, which must be an acceleration).
-pub(super) fn parse(text: &str) -> Result<Raw, String> {
+fn parse(text: &str) -> Result<Raw, String> {
     let lines: Vec<&str> = text.lines().collect();
     let line = |i: usize| lines.get(i).copied().ok_or_else(|| format!("the COSMOS file ends at line {i}"));
     let text_count = number_before(line(0)?, "text lines")
@@ -181,4 +181,28 @@ fn stated_max(line: &str, units: AccelerationUnits) -> Result<Option<StatedPeak>
     let mut peak = StatedPeak::same_units(value, stated_units.name(), 11);
     peak.to_samples = stated_units.to_m_s2() / units.to_m_s2();
     Ok(Some(peak))
+}
+
+/// `format = "cosmos"` (COSMOS V1 and V2): recognised by `(Format v` on the first line or an
+/// `Integer-header values follow` line.
+pub(super) struct Cosmos;
+
+impl super::format::Format for Cosmos {
+    fn name(&self) -> &'static str {
+        "cosmos"
+    }
+
+    fn sniff(&self, head: &[&str]) -> bool {
+        head.first().is_some_and(|l| l.contains("(Format v"))
+            || head.iter().any(|l| l.contains("Integer-header values follow"))
+    }
+
+    fn read(&self, text: &str, _options: &super::ReadOptions) -> Result<Raw, String> {
+        parse(text)
+    }
+
+    /// None: the text header is read field by field for what the series is.
+    fn free_text<'a>(&self, _text: &'a str) -> Vec<&'a str> {
+        Vec::new()
+    }
 }

@@ -7,7 +7,7 @@ use super::units::parse_token;
 use super::{check_count, parse_number, Raw, StatedPeak};
 
 /// Reads an ESM file.
-pub(super) fn parse(text: &str) -> Result<Raw, String> {
+fn parse(text: &str) -> Result<Raw, String> {
     let lines: Vec<&str> = text.lines().collect();
     let is_key = |l: &str| {
         l.split_once(':').is_some_and(|(k, _)| {
@@ -63,4 +63,27 @@ pub(super) fn parse(text: &str) -> Result<Raw, String> {
         stated_peak,
         ..Raw::plain("ESM", values)
     })
+}
+
+/// `format = "esm"` (ESM and ITACA ASCII): recognised by `SAMPLING_INTERVAL_S:` and `NDATA:`
+/// header lines.
+pub(super) struct Esm;
+
+impl super::format::Format for Esm {
+    fn name(&self) -> &'static str {
+        "esm"
+    }
+
+    fn sniff(&self, head: &[&str]) -> bool {
+        head.iter().any(|l| l.starts_with("SAMPLING_INTERVAL_S:")) && head.iter().any(|l| l.starts_with("NDATA:"))
+    }
+
+    fn read(&self, text: &str, _options: &super::ReadOptions) -> Result<Raw, String> {
+        parse(text)
+    }
+
+    /// None: every header line is a key and a value.
+    fn free_text<'a>(&self, _text: &'a str) -> Vec<&'a str> {
+        Vec::new()
+    }
 }

@@ -10,7 +10,7 @@ use super::{check_count, parse_number, AccelerationUnits, Raw, StatedPeak};
 const HEADER_LINES: usize = 17;
 
 /// Reads a K-NET or KiK-net file.
-pub(super) fn parse(text: &str) -> Result<Raw, String> {
+fn parse(text: &str) -> Result<Raw, String> {
     let lines: Vec<&str> = text.lines().collect();
     if lines.len() < HEADER_LINES {
         return Err(format!("a K-NET header has {HEADER_LINES} lines; the file has {}", lines.len()));
@@ -89,7 +89,7 @@ fn scale_factor(text: &str) -> Option<f64> {
 /// Refuses a file whose extension names another component than its `Dir.` line: K-NET `.NS`
 /// `.EW` `.UD` are `N-S` `E-W` `U-D`; KiK-net `.NS1 .EW1 .UD1` (borehole) are 1 2 3 and
 /// `.NS2 .EW2 .UD2` (surface) 4 5 6.
-pub(super) fn check_component(source: &str, direction: Option<&str>) -> Result<(), String> {
+fn check_component(source: &str, direction: Option<&str>) -> Result<(), String> {
     let Some(ext) = std::path::Path::new(source).extension().map(|e| e.to_string_lossy().to_ascii_uppercase()) else {
         return Ok(());
     };
@@ -110,5 +110,32 @@ pub(super) fn check_component(source: &str, direction: Option<&str>) -> Result<(
             "line 13: Dir. {d} is not the component its extension .{ext} names ({expected}): the file is misnamed"
         )),
         _ => Ok(()),
+    }
+}
+
+/// `format = "knet"` (K-NET and KiK-net): recognised by `Origin Time` on the first line and a
+/// `Scale Factor` line.
+pub(super) struct Knet;
+
+impl super::format::Format for Knet {
+    fn name(&self) -> &'static str {
+        "knet"
+    }
+
+    fn sniff(&self, head: &[&str]) -> bool {
+        head.first().is_some_and(|l| l.starts_with("Origin Time")) && head.iter().any(|l| l.starts_with("Scale Factor"))
+    }
+
+    fn read(&self, text: &str, _options: &super::ReadOptions) -> Result<Raw, String> {
+        parse(text)
+    }
+
+    /// None: every header line is a key and a value.
+    fn free_text<'a>(&self, _text: &'a str) -> Vec<&'a str> {
+        Vec::new()
+    }
+
+    fn check_source(&self, source: &str, raw: &Raw) -> Result<(), String> {
+        check_component(source, raw.component.as_deref())
     }
 }

@@ -7,6 +7,7 @@ mod at2;
 mod columns;
 mod cosmos;
 mod esm;
+mod format;
 mod knet;
 pub mod units;
 
@@ -79,25 +80,63 @@ impl AccelerationUnits {
     }
 }
 
-/// How a record file is laid out (as written in scenarios: `"auto"`, `"at2"`, `"knet"`, ...).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum RecordFormat {
-    /// Recognised from the file: an agency format by its header, else columns, with a time
-    /// column when a header (or a comment header) names one; refused when it could be read two ways.
-    Auto,
-    /// PEER NGA AT2: 4 header lines, the 4th giving NPTS and DT, then values.
-    At2,
-    /// Whitespace- or comma-separated columns of samples at a constant step.
-    Columns,
-    /// First column time (s), chosen column acceleration.
-    TimeValue,
-    /// K-NET or KiK-net ASCII (NIED): 17 header lines, counts times the scale factor.
-    Knet,
-    /// ESM / ITACA ASCII: `KEY: value` header, one sample a line.
-    Esm,
-    /// COSMOS V1 / V2: text, integer and real headers, comments, fixed-width samples.
-    Cosmos,
+/// How a record file is laid out: one format of the registry (`record/format.rs`), named as in
+/// scenarios (`"auto"`, `"at2"`, `"knet"`, ...). [`RecordFormat::AUTO`] recognises the file: an
+/// agency format by its header, else columns, with a time column when a header (or a comment
+/// header) names one; a file that could be read two ways is refused.
+#[derive(Clone, Copy)]
+pub struct RecordFormat(&'static dyn format::Format);
+
+impl RecordFormat {
+    /// Recognised from the file (the default).
+    pub const AUTO: Self = Self(&columns::Columns::AUTO);
+
+    /// The format named `name` as in scenarios (`"at2"`, `"knet"` for K-NET and KiK-net,
+    /// `"esm"`, `"cosmos"` for V1/V2, `"columns"`, `"time-value"`, `"auto"`).
+    pub fn named(name: &str) -> Option<Self> {
+        format::FORMATS.iter().find(|f| f.name() == name).map(|f| Self(*f))
+    }
+
+    /// Every format's name, as in scenarios.
+    pub fn names() -> Vec<&'static str> {
+        format::FORMATS.iter().map(|f| f.name()).collect()
+    }
+
+    /// Name as written in scenarios.
+    pub fn name(self) -> &'static str {
+        self.0.name()
+    }
+}
+
+impl Default for RecordFormat {
+    fn default() -> Self {
+        Self::AUTO
+    }
+}
+
+impl PartialEq for RecordFormat {
+    fn eq(&self, other: &Self) -> bool {
+        self.name() == other.name()
+    }
+}
+
+impl Eq for RecordFormat {}
+
+impl std::fmt::Debug for RecordFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "RecordFormat({:?})", self.name())
+    }
+}
+
+/// Names of the registry's formats, for serde's "expected one of" (checked against the
+/// registry by a test).
+const FORMAT_NAMES: [&str; 7] = ["auto", "columns", "time-value", "knet", "esm", "cosmos", "at2"];
+
+impl<'de> serde::Deserialize<'de> for RecordFormat {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        Self::named(&name).ok_or_else(|| serde::de::Error::unknown_variant(&name, &FORMAT_NAMES))
+    }
 }
 
 /// What the reader needs beyond the file itself.
@@ -116,7 +155,7 @@ pub struct ReadOptions {
 
 impl Default for ReadOptions {
     fn default() -> Self {
-        Self { format: RecordFormat::Auto, column: None, units: None, dt_s: None }
+        Self { format: RecordFormat::AUTO, column: None, units: None, dt_s: None }
     }
 }
 
@@ -282,22 +321,10 @@ impl GroundMotion {
 pub fn parse_record(text: &str, source: &str, options: &ReadOptions) -> Result<GroundMotion> {
     let fail = |message: String| Error::Record { source_name: source.to_string(), message };
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let format = match options.format {
-        RecordFormat::Auto => detect(text),
-        other => other,
-    };
-    refuse_other_series(source, text, format).map_err(fail)?;
-    let raw = match format {
-        RecordFormat::At2 => at2::parse(text),
-        RecordFormat::Knet => knet::parse(text),
-        RecordFormat::Esm => esm::parse(text),
-        RecordFormat::Cosmos => cosmos::parse(text),
-        _ => columns::parse(text, options, format),
-    }
-    .map_err(fail)?;
-    if format == RecordFormat::Knet {
-        knet::check_component(source, raw.component.as_deref()).map_err(fail)?;
-    }
+    let format = if options.format == RecordFormat::AUTO { format::recognise(text) } else { options.format.0 };
+    refuse_other_series(source, &format.free_text(text)).map_err(fail)?;
+    let raw = format.read(text, options).map_err(fail)?;
+    format.check_source(source, &raw).map_err(fail)?;
     let names = reconcile(
         "units",
         raw.units.map(AccelerationUnits::name),
@@ -324,31 +351,9 @@ pub fn parse_record(text: &str, source: &str, options: &ReadOptions) -> Result<G
     Ok(GroundMotion::new(source, dt, raw.values.into_iter().map(|v| v * factor).collect())?.with_meta(meta))
 }
 
-/// The format of a file, recognised from its header.
-fn detect(text: &str) -> RecordFormat {
-    let head: Vec<&str> = text.lines().take(80).collect();
-    let first = head.first().copied().unwrap_or("");
-    if first.starts_with("Origin Time") && head.iter().any(|l| l.starts_with("Scale Factor")) {
-        RecordFormat::Knet
-    } else if head.iter().any(|l| l.starts_with("SAMPLING_INTERVAL_S:")) && head.iter().any(|l| l.starts_with("NDATA:"))
-    {
-        RecordFormat::Esm
-    } else if first.contains("(Format v") || head.iter().any(|l| l.contains("Integer-header values follow")) {
-        RecordFormat::Cosmos
-    } else if head
-        .iter()
-        .take(4)
-        .any(|l| l.to_ascii_uppercase().contains("NPTS") && !l.trim_start().starts_with(['#', '%']))
-    {
-        RecordFormat::At2
-    } else {
-        RecordFormat::Auto
-    }
-}
-
-/// Refuses velocity and displacement series (PEER `.VT2` / `.DT2`, headers that say so): the
-/// analysis needs accelerations, and reading one as such is a silent 1000x error.
-fn refuse_other_series(source: &str, text: &str, format: RecordFormat) -> std::result::Result<(), String> {
+/// Refuses velocity and displacement series (PEER `.VT2` / `.DT2`, a free-text `header` that
+/// says so): the analysis needs accelerations, and reading one as such is a silent 1000x error.
+fn refuse_other_series(source: &str, header: &[&str]) -> std::result::Result<(), String> {
     let lower = source.to_ascii_lowercase();
     for (ext, what) in [(".vt2", "velocity"), (".dt2", "displacement")] {
         if lower.ends_with(ext) {
@@ -358,16 +363,6 @@ fn refuse_other_series(source: &str, text: &str, format: RecordFormat) -> std::r
             ));
         }
     }
-    // The free-text header: AT2's three lines; a column file's lines before its first number.
-    let header: Vec<&str> = match format {
-        RecordFormat::At2 => text.lines().take(3).collect(),
-        RecordFormat::Knet | RecordFormat::Esm | RecordFormat::Cosmos => Vec::new(),
-        _ => text
-            .lines()
-            .take(100)
-            .take_while(|l| l.split_whitespace().next().is_none_or(|t| t.parse::<f64>().is_err()))
-            .collect(),
-    };
     for (i, line) in header.iter().enumerate() {
         let upper = line.to_ascii_uppercase();
         let words: Vec<&str> = upper.split(|c: char| !c.is_ascii_alphabetic()).collect();
@@ -386,7 +381,7 @@ fn refuse_other_series(source: &str, text: &str, format: RecordFormat) -> std::r
     Ok(())
 }
 
-/// Values and what the file itself said about them.
+/// Values and what the file itself said about them (what a [`format::Format`] reads).
 struct Raw {
     values: Vec<f64>,
     units: Option<AccelerationUnits>,
@@ -481,4 +476,18 @@ fn check_count(line: usize, what: &str, n: usize) -> std::result::Result<(), Str
         return Err(format!("line {line}: {what} = {n} is beyond the {MAX_SAMPLES}-sample limit of a record"));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_registered_format_is_named_for_serde() {
+        assert_eq!(RecordFormat::names(), FORMAT_NAMES);
+        for name in FORMAT_NAMES {
+            assert_eq!(RecordFormat::named(name).map(RecordFormat::name), Some(name));
+        }
+        assert!(RecordFormat::named("AT2").is_none());
+    }
 }
