@@ -269,7 +269,7 @@ fn validate_inner(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
     );
     if let Some(path) = peer {
         let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES)
-            .map_err(|message| Error::input_message(path, message))?;
+            .map_err(|e| Error::input_message(path, String::from(e)))?;
         let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::input(path, "", e))?;
         // The peer steps at the starting step (1/200 of the shortest period), once: so does ours here.
         let mut single = s.clone();

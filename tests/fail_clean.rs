@@ -463,7 +463,7 @@ fn pipes_and_devices_are_refused_without_blocking() {
 fn the_size_limit_holds_while_reading() {
     // /proc files report a size of 0 whatever they hold.
     let err = seismic::input::read_limited(Path::new("/proc/self/status"), 16).unwrap_err();
-    assert!(err.contains("above the 0 MiB limit"), "{err}");
+    assert!(err.to_string().contains("above the 0 MiB limit"), "{err}");
     assert!(seismic::input::read_limited(Path::new("/proc/self/status"), 1 << 20).is_ok());
 }
 

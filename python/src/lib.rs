@@ -37,9 +37,7 @@ fn to_py(e: Error) -> PyErr {
         Error::Scenario { .. } => ScenarioError::new_err(message),
         Error::Record { .. } => RecordError::new_err(message),
         Error::Integration(_) | Error::Analysis { .. } => AnalysisError::new_err(message),
-        Error::Input { .. } | Error::Model(_) | Error::Output { .. } | Error::Interrupted => {
-            SeismicError::new_err(message)
-        }
+        _ => SeismicError::new_err(message),
     }
 }
 

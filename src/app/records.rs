@@ -109,7 +109,7 @@ pub fn load_record(spec: &RecordSpec) -> Result<GroundMotion> {
         RecordSource::File(path) => {
             let shown = path.display().to_string();
             let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES)
-                .map_err(|message| Error::Record { source_name: shown.clone(), message })?;
+                .map_err(|e| Error::Record { source_name: shown.clone(), message: e.into() })?;
             parse_record(&text, &shown, &spec.options)?
         }
         RecordSource::Generated(g, k) => g.realisation(&spec.name, *k)?,

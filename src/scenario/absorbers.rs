@@ -70,13 +70,10 @@ pub(crate) fn absorber(
         }
     }
     let mut keys = kind_keys(a)?;
-    let device: std::sync::Arc<dyn crate::model::DeviceSpec> = kind
-        .parse(&mut keys, tuning.label())
-        .map_err(|e| match keys.first_name() {
-            Some(k) => format!("{e} ({k} is not a key of {})", crate::model::device::an_absorber_of(kind.name())),
-            None => e,
-        })?
-        .into();
+    let device = kind.parse(&mut keys, tuning.label()).map_err(|e| match keys.first_name() {
+        Some(k) => format!("{e} ({k} is not a key of {})", crate::model::spec::an_absorber_of(kind.name())),
+        None => e.message,
+    })?;
     keys.finish(kind.name())?;
     let mass = match (mass_ratio, mass_kg, device.own_mass_kg()) {
         (Some(_), _, Some(_)) | (_, Some(_), Some(_)) => {

@@ -11,7 +11,7 @@ use crate::design::optim::GaSettings;
 pub use crate::design::DEFAULT_METHODS;
 use crate::design::{AbsorberSpec, Band, DesignSettings, MassSpec, TuningName};
 use crate::error::{Error, Result};
-use crate::model::device::Keys;
+use crate::model::spec::Keys;
 use crate::model::{column_storey_stiffness, devices, Building, Equations, STANDARD_GRAVITY_M_S2};
 use crate::record::{AccelerationUnits, GroundMotion, ReadOptions, RecordFormat};
 use crate::solver::dopri::DopriSettings;
@@ -197,7 +197,7 @@ impl Scenario {
 
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = crate::input::read_text(path, MAX_SCENARIO_BYTES).map_err(|m| scenario_error(path, m))?;
+        let text = crate::input::read_text(path, MAX_SCENARIO_BYTES).map_err(|m| scenario_error(path, m.into()))?;
         Self::parse(&text, path)
     }
 

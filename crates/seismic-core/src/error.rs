@@ -9,6 +9,7 @@ pub type Cause = Box<dyn std::error::Error + Send + Sync + 'static>;
 
 /// Every failure the library can report; displayed as one line.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A scenario file could not be read or parsed.
     #[error("{path}: {message}")]
@@ -29,13 +30,13 @@ pub enum Error {
     Model(String),
     /// The time integration failed (divergence, Newton failure, non-finite state).
     #[error("{0}")]
-    Integration(#[from] crate::solver::IntegrationError),
+    Integration(#[from] crate::solver::failure::IntegrationError),
     /// The analysis of one record failed.
     #[error("{record}: {source}")]
     Analysis {
         record: String,
         #[source]
-        source: crate::solver::IntegrationError,
+        source: crate::solver::failure::IntegrationError,
     },
     /// The job was asked to stop ([`crate::interrupt`], Ctrl-C) before its results were
     /// complete; they are not written.
@@ -81,6 +82,47 @@ impl Error {
     /// An input error of `path` with a message of ours.
     pub fn input_message(path: impl Into<PathBuf>, message: impl Into<String>) -> Self {
         Self::Input { path: path.into(), message: message.into(), cause: None }
+    }
+}
+
+/// A value or key refused by a check before any work: the key or parameter it concerns, where
+/// one does, and why, in words that name the value and its unit. The caller adds the file,
+/// table or entry it came from.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{message}")]
+#[non_exhaustive]
+pub struct Invalid {
+    /// The key or parameter concerned, as written in scenarios (`length_m`), where one is.
+    pub key: Option<String>,
+    /// What is wrong (names the value and its unit).
+    pub message: String,
+}
+
+impl Invalid {
+    /// `key` refused for `message`.
+    pub fn key(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { key: Some(key.into()), message: message.into() }
+    }
+}
+
+/// A check's message that names no single key.
+impl From<String> for Invalid {
+    fn from(message: String) -> Self {
+        Self { key: None, message }
+    }
+}
+
+/// See `From<String>`.
+impl From<&str> for Invalid {
+    fn from(message: &str) -> Self {
+        message.to_string().into()
+    }
+}
+
+/// The message, for callers that add their own context to it.
+impl From<Invalid> for String {
+    fn from(e: Invalid) -> Self {
+        e.message
     }
 }
 

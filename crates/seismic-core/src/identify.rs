@@ -120,7 +120,7 @@ pub struct Identification {
 pub fn read_measurement(path: &std::path::Path, s: &Settings) -> Result<Measurement> {
     let shown = path.display().to_string();
     let fail = |m: String| Error::Record { source_name: shown.clone(), message: m };
-    let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(fail)?;
+    let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(|e| fail(e.into()))?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let mut lines =
         text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with(['#', '%']));
@@ -170,7 +170,7 @@ pub fn read_measurement(path: &std::path::Path, s: &Settings) -> Result<Measurem
         base.push(get(1).map_err(fail)? * s.to_m_s2);
         floor.push(get(2).map_err(fail)? * s.to_m_s2);
     }
-    let dt_s = crate::record::uniform_time_step(&t).map_err(fail)?;
+    let dt_s = crate::record::uniform_time_step(&t).map_err(|e| fail(e.into()))?;
     Ok(Measurement { dt_s, base_m_s2: base, floor_m_s2: floor })
 }
 
@@ -350,8 +350,10 @@ pub fn identify(subject: &Subject, s: &Settings, m: &Measurement) -> Result<Iden
     if m.floor_m_s2.iter().all(|v| *v == m.floor_m_s2[0]) {
         return Err(fail("the floor signal is constant: it carries no response to estimate".into()));
     }
-    let base = crate::signal::lowpass_zero_phase(&m.base_m_s2, m.dt_s, s.lowpass_hz, s.filter_order).map_err(fail)?;
-    let floor = crate::signal::lowpass_zero_phase(&m.floor_m_s2, m.dt_s, s.lowpass_hz, s.filter_order).map_err(fail)?;
+    let base = crate::signal::lowpass_zero_phase(&m.base_m_s2, m.dt_s, s.lowpass_hz, s.filter_order)
+        .map_err(|e| fail(e.into()))?;
+    let floor = crate::signal::lowpass_zero_phase(&m.floor_m_s2, m.dt_s, s.lowpass_hz, s.filter_order)
+        .map_err(|e| fail(e.into()))?;
     let est = crate::signal::h1(&base, &floor, m.dt_s, segment, s.overlap);
     let in_band: Vec<usize> = (0..est.frequencies_hz.len())
         .filter(|&k| (s.band_hz.0..=s.band_hz.1).contains(&est.frequencies_hz[k]))

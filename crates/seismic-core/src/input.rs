@@ -9,32 +9,58 @@ use std::path::Path;
 /// and the limit holds while reading, whatever the file system says about the size.
 pub const MAX_INPUT_BYTES: u64 = 256 << 20;
 
-/// The bytes of `path`, refused (with a message for the user) when it is not a regular file or
-/// holds more than `limit` bytes.
-pub fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read: {e}"))?;
+/// Why an input file was not read; displayed as the end of a sentence that starts with the
+/// file's name (`scenario.toml: is not a regular file (a folder): give a file`).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ReadError {
+    /// The file could not be opened or read.
+    #[error("cannot read: {0}")]
+    Io(#[from] std::io::Error),
+    /// A folder, a named pipe, a device or a socket.
+    #[error("is not a regular file ({0}): give a file")]
+    NotRegular(&'static str),
+    /// More bytes than the limit (counted while reading).
+    #[error("the file is {} MiB or more, above the {} MiB limit for an input file", .bytes >> 20, .limit >> 20)]
+    TooLarge {
+        /// Bytes found (at least), B.
+        bytes: u64,
+        /// The limit, B.
+        limit: u64,
+    },
+    /// Not valid UTF-8.
+    #[error("is not a text file (not valid UTF-8)")]
+    NotText,
+}
+
+/// The message, for callers that add the file's name to it.
+impl From<ReadError> for String {
+    fn from(e: ReadError) -> Self {
+        e.to_string()
+    }
+}
+
+/// The bytes of `path`, refused when it is not a regular file or holds more than `limit` bytes.
+pub fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
+    let meta = std::fs::metadata(path)?;
     if !meta.is_file() {
-        return Err(format!("is not a regular file ({}): give a file", file_type_name(&meta)));
+        return Err(ReadError::NotRegular(file_type_name(&meta)));
     }
     if meta.len() > limit {
-        return Err(too_large(meta.len(), limit));
+        return Err(ReadError::TooLarge { bytes: meta.len(), limit });
     }
-    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    let file = std::fs::File::open(path)?;
     let mut bytes = Vec::with_capacity(meta.len() as usize);
-    file.take(limit + 1).read_to_end(&mut bytes).map_err(|e| format!("cannot read: {e}"))?;
+    file.take(limit + 1).read_to_end(&mut bytes)?;
     if bytes.len() as u64 > limit {
-        return Err(too_large(bytes.len() as u64, limit));
+        return Err(ReadError::TooLarge { bytes: bytes.len() as u64, limit });
     }
     Ok(bytes)
 }
 
 /// The text of `path` (UTF-8, byte-order mark kept), with the checks of [`read_limited`].
-pub fn read_text(path: &Path, limit: u64) -> Result<String, String> {
-    String::from_utf8(read_limited(path, limit)?).map_err(|_| "is not a text file (not valid UTF-8)".to_string())
-}
-
-fn too_large(bytes: u64, limit: u64) -> String {
-    format!("the file is {} MiB or more, above the {} MiB limit for an input file", bytes >> 20, limit >> 20)
+pub fn read_text(path: &Path, limit: u64) -> Result<String, ReadError> {
+    String::from_utf8(read_limited(path, limit)?).map_err(|_| ReadError::NotText)
 }
 
 fn file_type_name(meta: &std::fs::Metadata) -> &'static str {

@@ -30,9 +30,9 @@ pub fn requested() -> bool {
 /// [`Error::Interrupted`](crate::Error::Interrupted) when the job this thread works for was asked
 /// to stop: what it computed since may be cut short (a GA's best so far, a spectrum's periods
 /// left out), so it must be neither written nor shown.
-pub fn check() -> crate::Result<()> {
+pub fn check() -> crate::error::Result<()> {
     if requested() {
-        Err(crate::Error::Interrupted)
+        Err(crate::error::Error::Interrupted)
     } else {
         Ok(())
     }

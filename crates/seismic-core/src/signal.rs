@@ -15,13 +15,23 @@ fn butterworth_qs(order: usize) -> Vec<f64> {
 /// `x` low-passed at `cutoff_hz` by a Butterworth filter of even `order`, run forwards and then
 /// backwards (zero phase; the magnitude is that of one pass squared), with the ends padded by
 /// odd reflection over five cutoff periods so that the filter's start-up is not in the data.
-pub fn lowpass_zero_phase(x: &[f64], dt_s: f64, cutoff_hz: f64, order: usize) -> Result<Vec<f64>, String> {
+pub fn lowpass_zero_phase(
+    x: &[f64],
+    dt_s: f64,
+    cutoff_hz: f64,
+    order: usize,
+) -> Result<Vec<f64>, crate::error::Invalid> {
     let fs = 1.0 / dt_s;
     let sections = butterworth_qs(order)
         .into_iter()
         .map(|q| Coefficients::<f64>::from_params(Type::LowPass, fs.hz(), cutoff_hz.hz(), q))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| format!("cannot design the {order}th-order low-pass at {cutoff_hz} Hz: {e:?}"))?;
+        .map_err(|e| {
+            crate::error::Invalid::key(
+                "lowpass_hz",
+                format!("cannot design the {order}th-order low-pass at {cutoff_hz} Hz: {e:?}"),
+            )
+        })?;
     let pad = ((5.0 * fs / cutoff_hz).ceil() as usize).min(x.len().saturating_sub(1));
     let (first, last) = (x[0], x[x.len() - 1]);
     let mut padded: Vec<f64> = (1..=pad).rev().map(|i| 2.0 * first - x[i]).collect();

@@ -2,26 +2,27 @@
 //! absolute floor amplitude ratio of the small-angle system.
 
 use super::optim::Cost;
-use super::{Designer, Tuning};
+use super::settings::DesignSettings;
 use crate::frf::FrequencyResponse;
-use crate::model::Equations;
-use crate::model::LinearSystem;
+use crate::model::{Absorber, Equations, LinearSystem, Structure, Tuning};
 
-/// A frequency band of the cost, Hz, with its weight (-).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Band {
-    /// Lower edge, Hz.
-    pub lo_hz: f64,
-    /// Upper edge, Hz.
-    pub hi_hz: f64,
-    /// Weight w_b.
-    pub weight: f64,
+/// What the cost designs: the absorbers a set of tunings gives on the bare building, and the
+/// settings it is judged by (what a [`Designer`](super::Designer) knows).
+pub trait Tunable: Sync {
+    /// Absorber `i` with `tuning`.
+    fn absorber(&self, i: usize, tuning: Tuning) -> Absorber;
+    /// The bare building as a model.
+    fn bare(&self) -> &Structure;
+    /// Floor whose response is judged, 1-based.
+    fn response_floor(&self) -> usize;
+    /// The bands, bounds and peak grid.
+    fn settings(&self) -> &DesignSettings;
 }
 
 /// The cost as a function of the free absorbers' `[f, ζ]` pairs, the others held fixed.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct FrfCost<'a> {
-    designer: &'a Designer<'a>,
+    designer: &'a dyn Tunable,
     fixed: Vec<Option<Tuning>>,
     bounds: Vec<(f64, f64)>,
     /// The bands' edges `(lo_hz, hi_hz)`, as the frequency response takes them.
@@ -29,8 +30,9 @@ pub struct FrfCost<'a> {
 }
 
 impl<'a> FrfCost<'a> {
-    pub(super) fn new(designer: &'a Designer<'a>, fixed: Vec<Option<Tuning>>) -> Self {
-        let s = designer.settings;
+    /// The cost over the tunings of `designer` whose entry in `fixed` is None.
+    pub fn new(designer: &'a dyn Tunable, fixed: Vec<Option<Tuning>>) -> Self {
+        let s = designer.settings();
         let free = fixed.iter().filter(|t| t.is_none()).count();
         let bounds = (0..free).flat_map(|_| [s.frequency_ratio_bounds, s.damping_ratio_bounds]).collect();
         let edges = s.bands.iter().map(|b| (b.lo_hz, b.hi_hz)).collect();
@@ -57,7 +59,13 @@ impl<'a> FrfCost<'a> {
         let d = self.designer;
         let absorbers = tunings.iter().enumerate().map(|(i, t)| d.absorber(i, *t)).collect();
         let structure = d.bare().with_absorbers(absorbers, Equations::Linear).ok()?;
-        Some(FrequencyResponse::new(LinearSystem::at_rest(&structure), d.response_floor - 1))
+        Some(FrequencyResponse::new(LinearSystem::at_rest(&structure), d.response_floor() - 1))
+    }
+}
+
+impl std::fmt::Debug for FrfCost<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FrfCost").field("fixed", &self.fixed).field("bounds", &self.bounds).finish_non_exhaustive()
     }
 }
 
@@ -68,7 +76,7 @@ impl Cost for FrfCost<'_> {
 
     fn cost(&self, x: &[f64]) -> f64 {
         let Some(mut frf) = self.response(&self.tunings(x)) else { return f64::NAN };
-        let s = self.designer.settings;
+        let s = self.designer.settings();
         let peaks = frf.band_peaks(&self.edges, s.peak_grid);
         s.bands.iter().zip(peaks).map(|(b, p)| b.weight * p.amplitude).sum()
     }

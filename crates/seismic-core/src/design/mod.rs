@@ -6,55 +6,21 @@
 pub mod cost;
 pub mod optim;
 pub mod rules;
+mod settings;
 mod spec;
 
-pub use cost::{Band, FrfCost};
+pub use cost::{FrfCost, Tunable};
 pub use rules::fixed_points;
+pub use settings::{Band, DesignSettings};
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::{Error, Result};
 pub use crate::model::Tuning;
-use crate::model::{Absorber, Building, DeviceSpec, Structure, TuningTarget};
-use optim::{Cost, DeSettings, GaSettings, Generation};
+use crate::model::{Absorber, AnySpec, Building, Structure, TuningTarget};
+use optim::{Cost, Generation};
 pub use spec::{AbsorberSpec, MassSpec, TuningName, DEFAULT_METHODS};
-
-/// Settings of the optimised designs (scenario `[design]`; defaults are the paper's).
-#[derive(Debug, Clone, PartialEq)]
-pub struct DesignSettings {
-    /// Frequency bands of the cost and their weights (paper: 0-5 Hz and 5-10 Hz, w = 0.5).
-    pub bands: Vec<Band>,
-    /// Bounds of every absorber's frequency ratio (paper: 0.001 to 1).
-    pub frequency_ratio_bounds: (f64, f64),
-    /// Bounds of every absorber's damping ratio (paper: 0 to 0.2).
-    pub damping_ratio_bounds: (f64, f64),
-    /// Grid intervals per band before the peaks are refined.
-    pub peak_grid: usize,
-    /// GA settings (paper Table 2).
-    pub ga: GaSettings,
-    /// Seed of the GA and the global optimiser.
-    pub seed: u64,
-    /// Global optimiser settings.
-    pub de: DeSettings,
-    /// Time-history evaluations allowed to the J1-minimising design.
-    pub j1_evaluations: usize,
-}
-
-impl Default for DesignSettings {
-    fn default() -> Self {
-        Self {
-            bands: vec![Band { lo_hz: 0.0, hi_hz: 5.0, weight: 0.5 }, Band { lo_hz: 5.0, hi_hz: 10.0, weight: 0.5 }],
-            frequency_ratio_bounds: (0.001, 1.0),
-            damping_ratio_bounds: (0.0, 0.2),
-            peak_grid: 200,
-            ga: GaSettings::default(),
-            seed: 1,
-            de: DeSettings::default(),
-            j1_evaluations: 150,
-        }
-    }
-}
 
 /// A designed absorber with the quantities it was designed from.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,8 +71,8 @@ pub fn physical_absorber(
 ) -> Result<Absorber> {
     let entry = crate::model::devices::kind(kind).ok_or_else(|| Error::Model(format!("no device kind {kind:?}")))?;
     let spec = entry
-        .parse(&mut crate::model::device::Keys::default(), TuningName::FixedPoints.label())
-        .map_err(Error::Model)?;
+        .parse(&mut crate::model::spec::Keys::default(), TuningName::FixedPoints.label())
+        .map_err(|e| Error::Model(e.into()))?;
     let at = TuningTarget { floor, mass_kg, equivalent_mass_kg: f64::NAN, omega_rad_s: target_rad_s, gravity_m_s2 };
     Ok(spec.tuned(&at, tuning))
 }
@@ -114,7 +80,7 @@ pub fn physical_absorber(
 /// What one absorber is designed against.
 #[derive(Debug, Clone)]
 struct Target {
-    spec: std::sync::Arc<dyn DeviceSpec>,
+    spec: AnySpec,
     mode: usize,
     at: TuningTarget,
     structural_damping: f64,
@@ -183,7 +149,7 @@ impl<'a> Designer<'a> {
                     MassSpec::Kilograms(m) => m,
                 };
                 Ok(Target {
-                    spec: spec.device.clone(),
+                    spec: spec.device,
                     mode,
                     at: at(mode, mass_kg, m_eq),
                     structural_damping: building.damping_ratios()[mode - 1],
@@ -355,10 +321,23 @@ impl<'a> Designer<'a> {
         crate::model::device::check_device(&**absorber, self.building.storey_count(), self.gravity_m_s2)
             .map_err(|m| Error::Model(format!("[[absorbers]] #{}: {m}", i + 1)))
     }
+}
 
-    /// The bare building as a model (absorbers are added to it per evaluation).
+impl Tunable for Designer<'_> {
+    fn absorber(&self, i: usize, tuning: Tuning) -> Absorber {
+        Designer::absorber(self, i, tuning)
+    }
+
     fn bare(&self) -> &Structure {
         &self.bare
+    }
+
+    fn response_floor(&self) -> usize {
+        self.response_floor
+    }
+
+    fn settings(&self) -> &DesignSettings {
+        self.settings
     }
 }
 

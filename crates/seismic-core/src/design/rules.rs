@@ -1,7 +1,7 @@
 //! Closed-form tuning rules for one absorber on an equivalent single-mode system of mass ratio μ.
 //! Frequency ratio f = ω_d / Ω, damping ratio ζ relative to the absorber's own frequency.
 
-use super::Tuning;
+use crate::model::Tuning;
 
 /// Den Hartog's fixed points (Den Hartog 1956, *Mechanical Vibrations*; paper Eqs. 14-15), for
 /// harmonic force on, or ground displacement under, an undamped primary mass:

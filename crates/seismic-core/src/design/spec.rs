@@ -1,11 +1,9 @@
 //! What a scenario asks the design for, one absorber at a time: its kind's request, floor,
 //! target mode, mass and tuning rule (domain types; the scenario module only parses them).
 
-use std::sync::Arc;
-
 use serde::Deserialize;
 
-use crate::model::DeviceSpec;
+use crate::model::AnySpec;
 
 /// How an absorber's frequency and damping are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -74,7 +72,7 @@ pub struct AbsorberSpec {
     /// Position in the scenario's `[[absorbers]]` list, 1-based (for messages).
     pub index: usize,
     /// The kind's own request (its keys, validated).
-    pub device: Arc<dyn DeviceSpec>,
+    pub device: AnySpec,
     /// Floor, 1-based.
     pub floor: usize,
     /// Target mode, 1-based (None: the mode nearest the absorber's own frequency).

@@ -1,13 +1,13 @@
 //! The device interface: everything attached to the building (an absorber of any kind) is a
 //! [`Device`] that adds its own DOFs, residual rows, tangent entries, influence and energies to
-//! the assembled [`Structure`](super::Structure), and names its own parameters and measures.
+//! the assembled [`Structure`](super::structure::Structure), and names its own parameters and measures.
 //! A kind is found by name in the [registry](super::devices); nothing outside a kind's own
 //! file matches on the kind.
 
 use std::fmt::Debug;
 
-use super::devices::AnyDevice;
-use super::{Energies, StateRef, TangentWeights, Tuning};
+use super::system::{Energies, StateRef, TangentWeights};
+use crate::error::Invalid;
 use crate::lanes::Real;
 
 /// How many numbers a device's equations read ([`Device::coefficients`]).
@@ -88,7 +88,7 @@ pub struct StrokeMeasure {
 
 /// A device attached to the building: its equations relative to the ground, written as its
 /// contributions to the residual `r = M(q) q̈ + f(q, q̇) + b(q) a_g` (N, or N·m for angles).
-/// The registry's [`AnyDevice`] dispatches it statically (a `match`, no vtable, in the hot loop).
+/// The registry's [`AnyDevice`](super::devices::AnyDevice) dispatches it statically (a `match`, no vtable, in the hot loop).
 #[enum_dispatch::enum_dispatch]
 pub trait Device: Debug + Send + Sync {
     /// Kind as written in scenarios and outputs (`pendulum`).
@@ -103,7 +103,7 @@ pub trait Device: Debug + Send + Sync {
     fn mass_kg(&self) -> f64;
     /// Checks the physical parameters against a building of `floors` floors; the message
     /// names the parameter and its unit.
-    fn validate(&self, floors: usize) -> Result<(), String>;
+    fn validate(&self, floors: usize) -> Result<(), Invalid>;
     /// Small-amplitude natural frequency on a fixed floor, rad/s.
     fn natural_frequency_rad_s(&self, gravity_m_s2: f64) -> f64;
     /// Damping ratio (of the linearised device) relative to its own frequency, -.
@@ -166,188 +166,35 @@ pub trait Device: Debug + Send + Sync {
     }
 }
 
-/// A device of any registered kind: what designs, models and outputs hold.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Absorber(AnyDevice);
-
-impl Absorber {
-    /// Wraps a device of a registered kind.
-    pub fn new(device: impl Into<AnyDevice>) -> Self {
-        Self(device.into())
-    }
-
-    /// The device, statically dispatched (for the hot loops).
-    pub fn device(&self) -> &AnyDevice {
-        &self.0
-    }
-
-    /// The value of physical parameter `name` (in its unit), if the device has it.
-    pub fn parameter(&self, name: &str) -> Option<f64> {
-        self.parameters().iter().find(|p| p.name == name).map(|p| p.value)
-    }
-}
-
-impl std::ops::Deref for Absorber {
-    type Target = dyn Device;
-    fn deref(&self) -> &Self::Target {
-        &self.0
-    }
-}
-
-/// The kind-specific keys of one `[[absorbers]]` entry, as numbers; a kind takes the keys it
-/// knows and [`Keys::finish`] refuses any left over.
-#[derive(Debug, Clone, Default)]
-pub struct Keys {
-    values: Vec<(String, f64)>,
-}
-
-impl Keys {
-    /// Keys from `(name, value)` pairs.
-    pub fn new(values: Vec<(String, f64)>) -> Self {
-        Self { values }
-    }
-
-    /// Removes and returns key `name`.
-    pub fn take(&mut self, name: &str) -> Option<f64> {
-        let i = self.values.iter().position(|(k, _)| k == name)?;
-        Some(self.values.remove(i).1)
-    }
-
-    /// The first key no one has taken yet.
-    pub fn first_name(&self) -> Option<&str> {
-        self.values.first().map(|(k, _)| k.as_str())
-    }
-
-    /// Fails on the first key no one took.
-    pub fn finish(self, kind: &str) -> Result<(), String> {
-        match self.values.first() {
-            Some((k, _)) => Err(format!("{k} does not apply to {}", an_absorber_of(kind))),
-            None => Ok(()),
-        }
-    }
-}
-
-/// What a design needs to build one device: where, how heavy, and at which frequency and
-/// damping ratio.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TuningTarget {
-    /// Floor, 1-based.
-    pub floor: usize,
-    /// Moving mass, kg.
-    pub mass_kg: f64,
-    /// Equivalent mass of the target mode at the floor, kg.
-    pub equivalent_mass_kg: f64,
-    /// Target mode's circular frequency, rad/s.
-    pub omega_rad_s: f64,
-    /// Gravity, m/s².
-    pub gravity_m_s2: f64,
-}
-
-/// A validated request for one device of a kind, before its frequency and damping are chosen.
-pub trait DeviceSpec: Debug + Send + Sync {
-    /// Kind name.
-    fn kind(&self) -> &'static str;
-    /// The mass the kind's own keys fix (the liquid column's `ρ A L`), kg; None when the
-    /// scenario gives it by `mass_kg` or `mass_ratio`.
-    fn own_mass_kg(&self) -> Option<f64> {
-        None
-    }
-    /// True when the device's equations under `equations` are linear in the state (what the
-    /// exact solution needs).
-    fn linear_under(&self, _equations: Equations) -> bool {
-        true
-    }
-    /// How the kind's stroke is measured (read off a device of the kind; it depends on no value).
-    fn stroke_measure(&self) -> StrokeMeasure {
-        let unit =
-            TuningTarget { floor: 1, mass_kg: 1.0, equivalent_mass_kg: 1.0, omega_rad_s: 1.0, gravity_m_s2: 1.0 };
-        self.manual(&unit).stroke_measure()
-    }
-    /// The device built from the scenario's physical values (`tuning = "manual"`) at `target`'s
-    /// floor and mass.
-    fn manual(&self, target: &TuningTarget) -> Absorber;
-    /// The device with frequency ratio and damping ratio `tuning` against `target`.
-    fn tuned(&self, target: &TuningTarget, tuning: Tuning) -> Absorber;
-    /// The tuning a closed-form tuned-mass `rule` (a function of the mass ratio) gives this
-    /// device of mass ratio `mu` (-): the rule itself for a tuned mass.
-    fn closed_form(&self, rule: &dyn Fn(f64) -> Tuning, mu: f64, _target: &TuningTarget) -> Tuning {
-        rule(mu)
-    }
-}
-
-/// One kind in the registry: its name and how its keys are read.
-pub trait DeviceKind: Sync {
-    /// Kind name as written in scenarios (`kind = "pendulum"`).
-    fn name(&self) -> &'static str;
-    /// Reads the kind's own keys; under `tuning = "manual"` the physical values must be given,
-    /// under any other `tuning` (its label) they must be absent.
-    fn parse(&self, keys: &mut Keys, tuning: &str) -> Result<Box<dyn DeviceSpec>, String>;
-}
-
-/// "a pendulum absorber", "an inerter absorber".
-pub fn an_absorber_of(kind: &str) -> String {
-    let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
-    format!("{article} {kind} absorber")
-}
-
-/// Takes a physical key: required under `tuning = "manual"`, refused under a rule. A value
-/// given must be positive (`non_negative`: zero or positive).
-pub fn physical_key(keys: &mut Keys, name: &str, tuning: &str, non_negative: bool) -> Result<Option<f64>, String> {
-    match (keys.take(name), tuning == "manual") {
-        (Some(v), true) if non_negative => key_non_negative(name, v).map(|()| Some(v)),
-        (Some(v), true) => key_positive(name, v).map(|()| Some(v)),
-        (None, true) => Err(format!("tuning = \"manual\" needs {name}")),
-        (Some(_), false) => {
-            Err(format!("{name} is chosen by tuning = \"{tuning}\"; remove it or use tuning = \"manual\""))
-        }
-        (None, false) => Ok(None),
-    }
-}
-
-/// Fails unless scenario key `name = value` is finite and positive.
-pub fn key_positive(name: &str, value: f64) -> Result<(), String> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(format!("{name} = {} must be positive", crate::numbers::show(value)))
-    }
-}
-
-/// Fails unless scenario key `name = value` is finite and zero or positive.
-pub fn key_non_negative(name: &str, value: f64) -> Result<(), String> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(format!("{name} = {} must be zero or positive", crate::numbers::show(value)))
-    }
-}
-
 /// Fails unless `value` is finite and positive; names the parameter and its unit.
-pub fn positive(what: &str, value: f64, unit: &str) -> Result<(), String> {
+pub fn positive(what: &str, value: f64, unit: &str) -> Result<(), Invalid> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(format!("{what} {} {unit} must be positive", crate::numbers::show(value)))
+        Err(Invalid::key(what, format!("{what} {} {unit} must be positive", crate::numbers::show(value))))
     }
 }
 
 /// Fails unless `value` is finite and non-negative; names the parameter and its unit.
-pub fn non_negative(what: &str, value: f64, unit: &str) -> Result<(), String> {
+pub fn non_negative(what: &str, value: f64, unit: &str) -> Result<(), Invalid> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(format!("{what} {} {unit} must be non-negative", crate::numbers::show(value)))
+        Err(Invalid::key(what, format!("{what} {} {unit} must be non-negative", crate::numbers::show(value))))
     }
 }
 
 /// Fails unless `value` lies in `[lo, hi]`; names the parameter, its unit and the range.
-pub fn within(what: &str, value: f64, unit: &str, (lo, hi): (f64, f64)) -> Result<(), String> {
+pub fn within(what: &str, value: f64, unit: &str, (lo, hi): (f64, f64)) -> Result<(), Invalid> {
     if value >= lo && value <= hi {
         Ok(())
     } else {
-        Err(format!(
-            "{what} {} {unit} is outside the range accepted, {lo:e} to {hi:e} {unit}",
-            crate::numbers::show(value)
+        Err(Invalid::key(
+            what,
+            format!(
+                "{what} {} {unit} is outside the range accepted, {lo:e} to {hi:e} {unit}",
+                crate::numbers::show(value)
+            ),
         ))
     }
 }
@@ -356,34 +203,43 @@ pub fn within(what: &str, value: f64, unit: &str, (lo, hi): (f64, f64)) -> Resul
 pub const MAX_DAMPING_RATIO: f64 = 10.0;
 
 /// A device's own checks against a building of `floors` floors, then the damping limit.
-pub fn check_device(device: &dyn Device, floors: usize, gravity_m_s2: f64) -> Result<(), String> {
+pub fn check_device(device: &dyn Device, floors: usize, gravity_m_s2: f64) -> Result<(), Invalid> {
     device.validate(floors)?;
     check_damping_ratio(device, gravity_m_s2)
 }
 
 /// Refuses a device damped so heavily it would be locked to its floor (a damping ratio above
 /// [`MAX_DAMPING_RATIO`]), naming its damping parameter.
-fn check_damping_ratio(device: &dyn Device, gravity_m_s2: f64) -> Result<(), String> {
+fn check_damping_ratio(device: &dyn Device, gravity_m_s2: f64) -> Result<(), Invalid> {
     let zeta = device.damping_ratio(gravity_m_s2);
     if zeta <= MAX_DAMPING_RATIO {
         return Ok(());
     }
     let p = device.parameters()[device.damping_parameter()];
-    Err(format!(
-        "{} = {} gives a damping ratio of {} (limit {MAX_DAMPING_RATIO}): the absorber would be locked to its floor",
+    Err(Invalid::key(
         p.name,
-        crate::numbers::show(crate::numbers::tidy(p.value)),
-        crate::numbers::show(crate::numbers::tidy(zeta))
+        format!(
+            "{} = {} gives a damping ratio of {} (limit {MAX_DAMPING_RATIO}): the absorber would be locked to its floor",
+            p.name,
+            crate::numbers::show(crate::numbers::tidy(p.value)),
+            crate::numbers::show(crate::numbers::tidy(zeta))
+        ),
     ))
 }
 
 /// The checks every device shares: its floor exists and its mass is positive.
-pub fn validate_common(floor: usize, mass_kg: f64, floors: usize) -> Result<(), String> {
+pub fn validate_common(floor: usize, mass_kg: f64, floors: usize) -> Result<(), Invalid> {
     if floor == 0 || floor > floors {
-        return Err(format!("absorber floor {floor} does not exist (the building has floors 1 to {floors})"));
+        return Err(Invalid::key(
+            "floor",
+            format!("absorber floor {floor} does not exist (the building has floors 1 to {floors})"),
+        ));
     }
     if !(mass_kg.is_finite() && mass_kg > 0.0) {
-        return Err(format!("absorber mass {} kg must be positive", crate::numbers::show(mass_kg)));
+        return Err(Invalid::key(
+            "mass_kg",
+            format!("absorber mass {} kg must be positive", crate::numbers::show(mass_kg)),
+        ));
     }
     Ok(())
 }

@@ -4,7 +4,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::{Model, StateRef, TangentWeights};
+use super::system::{Model, StateRef, TangentWeights};
 
 /// Constant matrices of a linear structural system (SI units).
 #[derive(Debug, Clone)]

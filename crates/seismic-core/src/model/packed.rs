@@ -4,9 +4,10 @@
 //! `T` ([`crate::lanes`]). Every device adds its terms through [`Device::add_terms`](super::Device::add_terms), the same
 //! code the general model uses.
 
-use super::device::COEFFICIENTS;
+use super::device::{Attachment, Device, COEFFICIENTS};
 use super::devices::AnyDevice;
-use super::{Attachment, Device, Model, StateRef, Structure, TangentWeights};
+use super::structure::Structure;
+use super::system::{Model, StateRef, TangentWeights};
 use crate::lanes::Real;
 
 /// Largest DOF count the fixed-size path is compiled for; larger models take the general one.

@@ -3,9 +3,10 @@
 
 use nalgebra::DMatrix;
 
-use super::device::{check_device, Coefficients};
-use super::devices::AnyDevice;
-use super::{Absorber, Attachment, Building, Device, Energies, Equations, Model, StateRef, TangentWeights};
+use super::building::Building;
+use super::device::{check_device, Attachment, Coefficients, Device, Equations};
+use super::devices::{Absorber, AnyDevice};
+use super::system::{Energies, Model, StateRef, TangentWeights};
 use crate::error::{Error, Result};
 
 /// Building plus devices; DOFs are the floors first, then each device's, in order.

@@ -1,8 +1,10 @@
 //! PEER NGA-West1/West2 AT2: three free lines (the third stating the series and its units),
 //! then `NPTS= n, DT= dt SEC` (or the older `n dt` form), then the samples, the last line padded.
 
+use super::format::{Format, ReadOptions};
+use super::raw::{check_count, parse_number, Raw};
+use super::units::AccelerationUnits;
 use super::units::{in_text, unknown_slashed, Stated};
-use super::{check_count, parse_number, AccelerationUnits, Raw};
 
 /// Reads an AT2 file.
 fn parse(text: &str) -> Result<Raw, String> {
@@ -88,7 +90,7 @@ fn npts_dt(line: &str) -> Option<(usize, f64)> {
 /// `format = "at2"`: recognised by `NPTS` in one of the first four lines (not a comment).
 pub(super) struct At2;
 
-impl super::format::Format for At2 {
+impl Format for At2 {
     fn name(&self) -> &'static str {
         "at2"
     }
@@ -97,7 +99,7 @@ impl super::format::Format for At2 {
         head.iter().take(4).any(|l| l.to_ascii_uppercase().contains("NPTS") && !l.trim_start().starts_with(['#', '%']))
     }
 
-    fn read(&self, text: &str, _options: &super::ReadOptions) -> Result<Raw, String> {
+    fn read(&self, text: &str, _options: &ReadOptions) -> Result<Raw, String> {
         parse(text)
     }
 

@@ -2,8 +2,10 @@
 //! comment), samples in whitespace-, comma- or semicolon-separated columns, with or without a
 //! time column.
 
+use super::format::{Format, ReadOptions};
+use super::raw::{parse_number, Raw, MAX_SAMPLES};
+use super::units::AccelerationUnits;
 use super::units::{in_text, mentions, unknown_slashed, Stated};
-use super::{parse_number, AccelerationUnits, Raw, ReadOptions, MAX_SAMPLES};
 
 /// Reads a column file, its first column time or not as `time_column` says (None: a time column
 /// where a header names one; a first column that rises like a time with no header saying so is
@@ -352,7 +354,7 @@ impl Columns {
     pub(super) const TIME_VALUE: Self = Self { name: "time-value", time_column: Some(true) };
 }
 
-impl super::format::Format for Columns {
+impl Format for Columns {
     fn name(&self) -> &'static str {
         self.name
     }

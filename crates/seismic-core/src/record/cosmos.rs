@@ -4,8 +4,10 @@
 //! comment lines, then `N acceleration pts ... units=cm/sec2 ... Format=(8F10.5)` and the
 //! samples in fixed-width fields (read by width: Fortran lets fields touch).
 
+use super::format::{Format, ReadOptions};
+use super::raw::{check_count, Raw, StatedPeak};
 use super::units::parse_token;
-use super::{check_count, AccelerationUnits, Raw, StatedPeak};
+use super::units::AccelerationUnits;
 
 /// Reads a COSMOS V1 or V2 file (the first series in it, which must be an acceleration).
 fn parse(text: &str) -> Result<Raw, String> {
@@ -187,7 +189,7 @@ fn stated_max(line: &str, units: AccelerationUnits) -> Result<Option<StatedPeak>
 /// `Integer-header values follow` line.
 pub(super) struct Cosmos;
 
-impl super::format::Format for Cosmos {
+impl Format for Cosmos {
     fn name(&self) -> &'static str {
         "cosmos"
     }
@@ -197,7 +199,7 @@ impl super::format::Format for Cosmos {
             || head.iter().any(|l| l.contains("Integer-header values follow"))
     }
 
-    fn read(&self, text: &str, _options: &super::ReadOptions) -> Result<Raw, String> {
+    fn read(&self, text: &str, _options: &ReadOptions) -> Result<Raw, String> {
         parse(text)
     }
 

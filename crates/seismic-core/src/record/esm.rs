@@ -3,8 +3,9 @@
 //! one sample a line. Only `DATA_TYPE: ACCELERATION` is read; `NDATA` and the stated PGA are
 //! checked.
 
+use super::format::{Format, ReadOptions};
+use super::raw::{check_count, parse_number, Raw, StatedPeak};
 use super::units::parse_token;
-use super::{check_count, parse_number, Raw, StatedPeak};
 
 /// Reads an ESM file.
 fn parse(text: &str) -> Result<Raw, String> {
@@ -69,7 +70,7 @@ fn parse(text: &str) -> Result<Raw, String> {
 /// header lines.
 pub(super) struct Esm;
 
-impl super::format::Format for Esm {
+impl Format for Esm {
     fn name(&self) -> &'static str {
         "esm"
     }
@@ -78,7 +79,7 @@ impl super::format::Format for Esm {
         head.iter().any(|l| l.starts_with("SAMPLING_INTERVAL_S:")) && head.iter().any(|l| l.starts_with("NDATA:"))
     }
 
-    fn read(&self, text: &str, _options: &super::ReadOptions) -> Result<Raw, String> {
+    fn read(&self, text: &str, _options: &ReadOptions) -> Result<Raw, String> {
         parse(text)
     }
 

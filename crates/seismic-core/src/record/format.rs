@@ -1,9 +1,9 @@
-//! The registry of record formats: one file per format (its reader and its [`Format`]), and
-//! here the trait, the list `FORMATS` and the recognition of a file by its header. Scenarios
-//! name a format by [`Format::name`]; everything else sees [`RecordFormat`].
+//! The record format interface: the [`Format`] trait every format's file implements, what a
+//! reader is told beyond the file ([`ReadOptions`]), and [`RecordFormat`], a format of the
+//! registry (`record/registry.rs`) as scenarios name it.
 
-use super::Raw;
-use super::{at2, columns, cosmos, esm, knet, ReadOptions};
+use super::raw::Raw;
+use super::units::AccelerationUnits;
 
 /// One record file format: how it is recognised and read.
 pub(super) trait Format: Sync {
@@ -24,30 +24,57 @@ pub(super) trait Format: Sync {
     }
 }
 
-/// Every format: first the column files (automatic recognition, which is the default, plain
-/// columns, time and value), which no header identifies, then the agency formats, tried in this
-/// order when a file is recognised.
-pub(super) static FORMATS: [&dyn Format; 7] = [
-    &columns::Columns::AUTO,
-    &columns::Columns::PLAIN,
-    &columns::Columns::TIME_VALUE,
-    &knet::Knet,
-    &esm::Esm,
-    &cosmos::Cosmos,
-    &at2::At2,
-];
-
-/// The format a file is in, recognised from its first 80 lines: the first format of
-/// [`FORMATS`] that knows its header, else columns recognised from their header (`auto`).
-pub(super) fn recognise(text: &str) -> &'static dyn Format {
-    let head: Vec<&str> = text.lines().take(80).collect();
-    FORMATS.iter().copied().find(|f| f.sniff(&head)).unwrap_or(FORMATS[0])
-}
-
 /// A column file's free text: its lines before the first number.
 pub(super) fn lines_before_numbers(text: &str) -> Vec<&str> {
     text.lines()
         .take(100)
         .take_while(|l| l.split_whitespace().next().is_none_or(|t| t.parse::<f64>().is_err()))
         .collect()
+}
+
+/// How a record file is laid out: one format of the registry (`record/format.rs`), named as in
+/// scenarios (`"auto"`, `"at2"`, `"knet"`, ...). [`RecordFormat::AUTO`] recognises the file: an
+/// agency format by its header, else columns, with a time column when a header (or a comment
+/// header) names one; a file that could be read two ways is refused.
+#[derive(Clone, Copy)]
+pub struct RecordFormat(pub(super) &'static dyn Format);
+
+impl Default for RecordFormat {
+    fn default() -> Self {
+        Self::AUTO
+    }
+}
+
+impl PartialEq for RecordFormat {
+    fn eq(&self, other: &Self) -> bool {
+        self.name() == other.name()
+    }
+}
+
+impl Eq for RecordFormat {}
+
+impl std::fmt::Debug for RecordFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "RecordFormat({:?})", self.name())
+    }
+}
+
+/// What the reader needs beyond the file itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReadOptions {
+    /// Layout.
+    pub format: RecordFormat,
+    /// 1-based column of the acceleration, counting a time column (None: the first after the
+    /// time column, or the first).
+    pub column: Option<usize>,
+    /// Units, where the file does not state them.
+    pub units: Option<AccelerationUnits>,
+    /// Sample step in s, where the file does not state it.
+    pub dt_s: Option<f64>,
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        Self { format: RecordFormat::AUTO, column: None, units: None, dt_s: None }
+    }
 }

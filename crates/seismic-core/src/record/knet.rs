@@ -4,7 +4,9 @@
 //! after that, and is checked. KiK-net files carry the sensor in their extension (`.NS1` in the
 //! borehole, `.NS2` at the surface) and a channel number in `Dir.`.
 
-use super::{check_count, parse_number, AccelerationUnits, Raw, StatedPeak};
+use super::format::{Format, ReadOptions};
+use super::raw::{check_count, parse_number, Raw, StatedPeak};
+use super::units::AccelerationUnits;
 
 /// Header lines before the counts.
 const HEADER_LINES: usize = 17;
@@ -117,7 +119,7 @@ fn check_component(source: &str, direction: Option<&str>) -> Result<(), String> 
 /// `Scale Factor` line.
 pub(super) struct Knet;
 
-impl super::format::Format for Knet {
+impl Format for Knet {
     fn name(&self) -> &'static str {
         "knet"
     }
@@ -126,7 +128,7 @@ impl super::format::Format for Knet {
         head.first().is_some_and(|l| l.starts_with("Origin Time")) && head.iter().any(|l| l.starts_with("Scale Factor"))
     }
 
-    fn read(&self, text: &str, _options: &super::ReadOptions) -> Result<Raw, String> {
+    fn read(&self, text: &str, _options: &ReadOptions) -> Result<Raw, String> {
         parse(text)
     }
 

@@ -9,15 +9,15 @@ mod cosmos;
 mod esm;
 mod format;
 mod knet;
+mod raw;
+mod registry;
 pub mod units;
 
+pub use format::{ReadOptions, RecordFormat};
+pub use raw::MAX_SAMPLES;
+pub use units::{AccelerationUnits, G_TO_M_S2};
+
 use crate::error::{Error, Result};
-
-/// Most samples a record may hold (beyond any real accelerogram; the analysis would not fit in memory).
-pub const MAX_SAMPLES: usize = 50_000_000;
-
-/// Standard gravity used to convert records given in g, m/s² per g.
-pub const G_TO_M_S2: f64 = 9.80665;
 
 /// A ground acceleration record sampled at a constant step, in m/s².
 #[derive(Debug, Clone, PartialEq)]
@@ -42,121 +42,6 @@ pub struct RecordMeta {
     pub units: String,
     /// The peak the file states, as written with its units (checked against the samples).
     pub stated_peak: Option<String>,
-}
-
-/// Units of acceleration a record may be written in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum AccelerationUnits {
-    /// Multiples of standard gravity.
-    G,
-    /// m/s².
-    MetresPerSecond2,
-    /// cm/s² (gal).
-    CentimetresPerSecond2,
-}
-
-impl AccelerationUnits {
-    /// Parses `"g"`, `"m/s2"` or `"cm/s2"` (also `m/s^2`, `cm/s^2`, `gal`).
-    pub fn parse(s: &str) -> Option<Self> {
-        units::parse_token(s)
-    }
-
-    /// Factor to m/s².
-    pub fn to_m_s2(self) -> f64 {
-        match self {
-            Self::G => G_TO_M_S2,
-            Self::MetresPerSecond2 => 1.0,
-            Self::CentimetresPerSecond2 => 0.01,
-        }
-    }
-
-    /// Short name as used in scenarios.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::G => "g",
-            Self::MetresPerSecond2 => "m/s2",
-            Self::CentimetresPerSecond2 => "cm/s2",
-        }
-    }
-}
-
-/// How a record file is laid out: one format of the registry (`record/format.rs`), named as in
-/// scenarios (`"auto"`, `"at2"`, `"knet"`, ...). [`RecordFormat::AUTO`] recognises the file: an
-/// agency format by its header, else columns, with a time column when a header (or a comment
-/// header) names one; a file that could be read two ways is refused.
-#[derive(Clone, Copy)]
-pub struct RecordFormat(&'static dyn format::Format);
-
-impl RecordFormat {
-    /// Recognised from the file (the default).
-    pub const AUTO: Self = Self(&columns::Columns::AUTO);
-
-    /// The format named `name` as in scenarios (`"at2"`, `"knet"` for K-NET and KiK-net,
-    /// `"esm"`, `"cosmos"` for V1/V2, `"columns"`, `"time-value"`, `"auto"`).
-    pub fn named(name: &str) -> Option<Self> {
-        format::FORMATS.iter().find(|f| f.name() == name).map(|f| Self(*f))
-    }
-
-    /// Every format's name, as in scenarios.
-    pub fn names() -> Vec<&'static str> {
-        format::FORMATS.iter().map(|f| f.name()).collect()
-    }
-
-    /// Name as written in scenarios.
-    pub fn name(self) -> &'static str {
-        self.0.name()
-    }
-}
-
-impl Default for RecordFormat {
-    fn default() -> Self {
-        Self::AUTO
-    }
-}
-
-impl PartialEq for RecordFormat {
-    fn eq(&self, other: &Self) -> bool {
-        self.name() == other.name()
-    }
-}
-
-impl Eq for RecordFormat {}
-
-impl std::fmt::Debug for RecordFormat {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "RecordFormat({:?})", self.name())
-    }
-}
-
-/// Names of the registry's formats, for serde's "expected one of" (checked against the
-/// registry by a test).
-const FORMAT_NAMES: [&str; 7] = ["auto", "columns", "time-value", "knet", "esm", "cosmos", "at2"];
-
-impl<'de> serde::Deserialize<'de> for RecordFormat {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        let name = String::deserialize(d)?;
-        Self::named(&name).ok_or_else(|| serde::de::Error::unknown_variant(&name, &FORMAT_NAMES))
-    }
-}
-
-/// What the reader needs beyond the file itself.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ReadOptions {
-    /// Layout.
-    pub format: RecordFormat,
-    /// 1-based column of the acceleration, counting a time column (None: the first after the
-    /// time column, or the first).
-    pub column: Option<usize>,
-    /// Units, where the file does not state them.
-    pub units: Option<AccelerationUnits>,
-    /// Sample step in s, where the file does not state it.
-    pub dt_s: Option<f64>,
-}
-
-impl Default for ReadOptions {
-    fn default() -> Self {
-        Self { format: RecordFormat::AUTO, column: None, units: None, dt_s: None }
-    }
 }
 
 /// A record built into the binary, so scenarios work from any directory.
@@ -321,7 +206,7 @@ impl GroundMotion {
 pub fn parse_record(text: &str, source: &str, options: &ReadOptions) -> Result<GroundMotion> {
     let fail = |message: String| Error::Record { source_name: source.to_string(), message };
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let format = if options.format == RecordFormat::AUTO { format::recognise(text) } else { options.format.0 };
+    let format = if options.format == RecordFormat::AUTO { registry::recognise(text) } else { options.format.0 };
     refuse_other_series(source, &format.free_text(text)).map_err(fail)?;
     let raw = format.read(text, options).map_err(fail)?;
     format.check_source(source, &raw).map_err(fail)?;
@@ -381,67 +266,6 @@ fn refuse_other_series(source: &str, header: &[&str]) -> std::result::Result<(),
     Ok(())
 }
 
-/// Values and what the file itself said about them (what a [`format::Format`] reads).
-struct Raw {
-    values: Vec<f64>,
-    units: Option<AccelerationUnits>,
-    dt_s: Option<f64>,
-    format: &'static str,
-    station: Option<String>,
-    component: Option<String>,
-    stated_peak: Option<StatedPeak>,
-}
-
-impl Raw {
-    /// Samples with nothing else known.
-    fn plain(format: &'static str, values: Vec<f64>) -> Self {
-        Self { values, units: None, dt_s: None, format, station: None, component: None, stated_peak: None }
-    }
-}
-
-/// A peak the file states: its text (whose decimals set the tolerance), its value in the
-/// file's units, and where it was found.
-struct StatedPeak {
-    text: String,
-    units: &'static str,
-    line: usize,
-    /// Factor from the stated units to the samples' units.
-    to_samples: f64,
-}
-
-impl StatedPeak {
-    /// A peak stated as `text` in `units` on `line`, in the samples' own units.
-    fn same_units(text: &str, units: &'static str, line: usize) -> Self {
-        Self { text: text.to_string(), units, line, to_samples: 1.0 }
-    }
-}
-
-impl StatedPeak {
-    /// Refuses samples whose peak |value| differs from the stated one by more than half a unit
-    /// of its last printed digit (and 1e-6 of it).
-    fn check(&self, values: &[f64]) -> std::result::Result<(), String> {
-        let stated: f64 = self
-            .text
-            .parse()
-            .map_err(|_| format!("line {}: stated peak {:?} is not a number", self.line, self.text))?;
-        let decimals = self.text.split_once('.').map_or(0, |(_, d)| d.chars().take_while(char::is_ascii_digit).count());
-        let tolerance = 0.5 * 10f64.powi(-(decimals as i32)) + 1e-6 * stated.abs();
-        // In the stated units.
-        let peak = values.iter().fold(0.0f64, |m, v| m.max(v.abs())) / self.to_samples;
-        if (peak - stated.abs()).abs() > tolerance {
-            return Err(format!(
-                "line {}: the file states a peak of {} {} but its samples peak at {} {}: the file is damaged or misread",
-                self.line,
-                self.text,
-                self.units,
-                crate::numbers::show(crate::numbers::tidy(peak)),
-                self.units
-            ));
-        }
-        Ok(())
-    }
-}
-
 /// Combines what the file says with what the scenario says; they must agree where both speak.
 fn reconcile<T: Copy + std::fmt::Debug>(
     what: &str,
@@ -455,39 +279,7 @@ fn reconcile<T: Copy + std::fmt::Debug>(
     }
 }
 
-/// A finite number, or a message naming the token.
-fn parse_number(token: &str) -> std::result::Result<f64, String> {
-    let v: f64 = token.parse().map_err(|_| format!("{token:?} is not a number"))?;
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(format!("{token:?} is not a finite number"))
-    }
-}
-
 /// The constant step of a time column (s); an uneven or non-increasing column is an error.
-pub fn uniform_time_step(times: &[f64]) -> std::result::Result<f64, String> {
-    columns::uniform_step(times)
-}
-
-/// Refuses a sample count beyond [`MAX_SAMPLES`] before the samples are read.
-fn check_count(line: usize, what: &str, n: usize) -> std::result::Result<(), String> {
-    if n > MAX_SAMPLES {
-        return Err(format!("line {line}: {what} = {n} is beyond the {MAX_SAMPLES}-sample limit of a record"));
-    }
-    Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_registered_format_is_named_for_serde() {
-        assert_eq!(RecordFormat::names(), FORMAT_NAMES);
-        for name in FORMAT_NAMES {
-            assert_eq!(RecordFormat::named(name).map(RecordFormat::name), Some(name));
-        }
-        assert!(RecordFormat::named("AT2").is_none());
-    }
+pub fn uniform_time_step(times: &[f64]) -> std::result::Result<f64, crate::error::Invalid> {
+    columns::uniform_step(times).map_err(|m| crate::error::Invalid::key("time", m))
 }

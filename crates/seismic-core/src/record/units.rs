@@ -1,7 +1,44 @@
 //! Acceleration units as the agencies write them: `g`, `UNITS OF G`, `gal`, `cm/sec/sec`,
 //! `CM/S**2`, `cm/s^2`, `m/s/s`, `M/SEC**2`, ...
 
-use super::AccelerationUnits;
+/// Standard gravity used to convert records given in g, m/s² per g.
+pub const G_TO_M_S2: f64 = 9.80665;
+
+/// Units of acceleration a record may be written in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AccelerationUnits {
+    /// Multiples of standard gravity.
+    G,
+    /// m/s².
+    MetresPerSecond2,
+    /// cm/s² (gal).
+    CentimetresPerSecond2,
+}
+
+impl AccelerationUnits {
+    /// Parses `"g"`, `"m/s2"` or `"cm/s2"` (also `m/s^2`, `cm/s^2`, `gal`).
+    pub fn parse(s: &str) -> Option<Self> {
+        parse_token(s)
+    }
+
+    /// Factor to m/s².
+    pub fn to_m_s2(self) -> f64 {
+        match self {
+            Self::G => G_TO_M_S2,
+            Self::MetresPerSecond2 => 1.0,
+            Self::CentimetresPerSecond2 => 0.01,
+        }
+    }
+
+    /// Short name as used in scenarios.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::G => "g",
+            Self::MetresPerSecond2 => "m/s2",
+            Self::CentimetresPerSecond2 => "cm/s2",
+        }
+    }
+}
 
 /// What a piece of text says about units.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -11,8 +11,9 @@ use std::cell::RefCell;
 use nalgebra::{DMatrix, DVector};
 use ode_solvers::{Dop853, OutputType, System};
 
+use super::analysis::{accelerations, IntegrationStats, Recorder};
 use super::excitation::Excitation;
-use super::{accelerations, check_state, IntegrationError, IntegrationStats, Recorder};
+use super::failure::{check_state, IntegrationError};
 use crate::model::{Model, StateRef};
 
 /// Error tolerances of the reference integrator.
@@ -110,7 +111,7 @@ pub fn integrate<M: Model>(
             .last()
             .cloned()
             .ok_or(IntegrationError::Reference { time_s: t0, message: "no output".into() })?;
-        super::check_interrupt(k, k as f64 * h)?;
+        super::analysis::check_interrupt(k, k as f64 * h)?;
         commit(k as f64 * h, a1, &y)?;
         stats.steps += 1;
     }

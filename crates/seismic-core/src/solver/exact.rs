@@ -6,8 +6,9 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::model::LinearSystem;
 
+use super::analysis::{IntegrationStats, Recorder};
 use super::excitation::Excitation;
-use super::{IntegrationError, IntegrationStats, Recorder};
+use super::failure::IntegrationError;
 use crate::model::StateRef;
 
 /// Steps the exact solution through `ground` at `substeps` steps per record interval.
@@ -51,7 +52,7 @@ pub fn integrate(
         state[2 * n] = a0;
         state[2 * n + 1] = (a1 - a0) / h;
         state = &phi * &state;
-        super::check_interrupt(k, k as f64 * h)?;
+        super::analysis::check_interrupt(k, k as f64 * h)?;
         commit(k as f64 * h, a1, &state, &mut a);
         stats.steps += 1;
     }

@@ -15,11 +15,12 @@
 //! entries of the tangent that change with the state, has it condensed onto that device's DOF
 //! (`Condensed`): the rest inverted when the step size changes, one pivot per iteration.
 
+use super::analysis::{IntegrationStats, Recorder};
 use super::excitation::Excitation;
+use super::failure::{out_of_bounds, IntegrationError, DIVERGENCE_LIMIT};
 use super::newmark::{Newmark, NewmarkSettings};
 use super::newton::NewtonFailure;
 use super::rule::IntegrationRule;
-use super::{out_of_bounds, IntegrationError, IntegrationStats, Recorder, DIVERGENCE_LIMIT};
 use crate::lanes::{Mask, Real};
 use crate::model::{Packed, StateRef, TangentWeights};
 

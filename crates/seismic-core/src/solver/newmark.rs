@@ -1,11 +1,12 @@
 //! Newmark-β (docs/model.md §3): the average-acceleration rule by default, stepped by the
 //! [transient driver](super::transient).
 
+use super::analysis::{IntegrationStats, Recorder};
 use super::excitation::Excitation;
+use super::failure::IntegrationError;
 use super::newton::NewtonSettings;
 use super::rule::{constant_acceleration_predictor, newmark_kinematics, IntegrationRule, StepState};
 use super::transient::{self, DriverSettings};
-use super::{IntegrationError, IntegrationStats, Recorder};
 use crate::model::{Model, TangentWeights};
 
 /// Newmark parameters and the driver settings of each step.

@@ -5,12 +5,13 @@
 //! on floor j and the inerter's on floor i (docs/model.md §7).
 
 use super::spring_mass::SpringMass;
+use crate::error::Invalid;
 use crate::lanes::Real;
 use crate::model::device::{
-    key_non_negative, non_negative, physical_key, Absorber, Attachment, Coefficients, Device, DeviceKind, DeviceSpec,
-    Keys, Parameter, StrokeMeasure, TuningTarget, COEFFICIENTS,
+    non_negative, Attachment, Coefficients, Device, Equations, Parameter, StrokeMeasure, COEFFICIENTS,
 };
-use crate::model::{Equations, StateRef, TangentWeights, Tuning};
+use crate::model::spec::{key_non_negative, physical_key, DeviceKind, DeviceSpec, Keys, TuningTarget};
+use crate::model::system::{StateRef, TangentWeights, Tuning};
 use crate::numbers::show;
 
 /// Largest inertance accepted, in multiples of the moving mass: beyond any built inerter
@@ -61,20 +62,21 @@ impl Device for Inerter {
         self.mass_kg
     }
 
-    fn validate(&self, floors: usize) -> Result<(), String> {
+    fn validate(&self, floors: usize) -> Result<(), Invalid> {
         self.spring().validate(floors)?;
         non_negative("inertance", self.inertance_kg, "kg")?;
         if self.inertance_kg > MAX_INERTANCE_OVER_MASS * self.mass_kg {
             return Err(format!(
                 "inertance {} kg is above {MAX_INERTANCE_OVER_MASS:e} times the absorber's mass: beyond any built inerter",
                 show(self.inertance_kg)
-            ));
+            ).into());
         }
         if self.inerter_floor > floors {
             return Err(format!(
                 "inerter floor {} does not exist (the building has floors 1 to {floors}; 0 is the ground)",
                 self.inerter_floor
-            ));
+            )
+            .into());
         }
         Ok(())
     }
@@ -183,7 +185,7 @@ enum Inertance {
 }
 
 #[derive(Debug, Clone, Copy)]
-struct Spec {
+pub struct Spec {
     manual: Option<(f64, f64)>,
     inertance: Inertance,
     inerter_floor: usize,
@@ -199,35 +201,37 @@ impl Spec {
 }
 
 impl DeviceSpec for Spec {
+    type Device = Inerter;
+
     fn kind(&self) -> &'static str {
         "inerter"
     }
 
-    fn manual(&self, t: &TuningTarget) -> Absorber {
+    fn manual(&self, t: &TuningTarget) -> Inerter {
         let (stiffness_n_per_m, damping_ns_per_m) = self.manual.unwrap_or((1.0, 0.0));
-        Absorber::new(Inerter {
+        Inerter {
             floor: t.floor,
             mass_kg: t.mass_kg,
             stiffness_n_per_m,
             damping_ns_per_m,
             inertance_kg: self.inertance_kg(t),
             inerter_floor: self.inerter_floor,
-        })
+        }
     }
 
     /// `k = (m + b) ω_d²`, `c = 2ζ (m + b) ω_d`.
-    fn tuned(&self, t: &TuningTarget, tuning: Tuning) -> Absorber {
+    fn tuned(&self, t: &TuningTarget, tuning: Tuning) -> Inerter {
         let w = tuning.frequency_ratio * t.omega_rad_s;
         let b = self.inertance_kg(t);
         let total = t.mass_kg + b;
-        Absorber::new(Inerter {
+        Inerter {
             floor: t.floor,
             mass_kg: t.mass_kg,
             stiffness_n_per_m: total * w * w,
             damping_ns_per_m: 2.0 * tuning.damping_ratio * total * w,
             inertance_kg: b,
             inerter_floor: self.inerter_floor,
-        })
+        }
     }
 
     /// A tuned-mass rule is applied with `μ + β`: with its inerter to the ground, a TMDI on a
@@ -244,11 +248,13 @@ impl DeviceSpec for Spec {
 pub struct Kind;
 
 impl DeviceKind for Kind {
+    type Spec = Spec;
+
     fn name(&self) -> &'static str {
         "inerter"
     }
 
-    fn parse(&self, keys: &mut Keys, tuning: &str) -> Result<Box<dyn DeviceSpec>, String> {
+    fn parse(&self, keys: &mut Keys, tuning: &str) -> Result<Spec, Invalid> {
         let stiffness = physical_key(keys, "stiffness_n_per_m", tuning, false)?;
         let damping = physical_key(keys, "damping_ns_per_m", tuning, true)?;
         let inertance = match (keys.take("inertance_kg"), keys.take("inertance_ratio")) {
@@ -259,8 +265,8 @@ impl DeviceKind for Kind {
         };
         let floor = keys.take("inerter_floor").ok_or("an inerter needs inerter_floor (0 = the ground)")?;
         if !(floor >= 0.0 && floor.fract() == 0.0 && floor <= 1e3) {
-            return Err(format!("inerter_floor = {} must be a floor number (0 = the ground)", show(floor)));
+            return Err(format!("inerter_floor = {} must be a floor number (0 = the ground)", show(floor)).into());
         }
-        Ok(Box::new(Spec { manual: stiffness.zip(damping), inertance, inerter_floor: floor as usize }))
+        Ok(Spec { manual: stiffness.zip(damping), inertance, inerter_floor: floor as usize })
     }
 }

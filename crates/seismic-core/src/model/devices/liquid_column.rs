@@ -5,12 +5,14 @@
 //! `ρAL (ẍ_j + a_g) + ρAB ü` (docs/model.md §7). The linearised equations replace the head loss
 //! by the harmonic equivalent `c_eq = 4 ρ A ξ V / (3π)` at the stated liquid velocity amplitude V.
 
+use crate::error::Invalid;
 use crate::lanes::Real;
 use crate::model::device::{
-    key_positive, non_negative, physical_key, positive, validate_common, within, Absorber, Attachment, Coefficients,
-    Device, DeviceKind, DeviceSpec, Keys, Parameter, StrokeMeasure, TuningTarget, COEFFICIENTS,
+    non_negative, positive, validate_common, within, Attachment, Coefficients, Device, Equations, Parameter,
+    StrokeMeasure, COEFFICIENTS,
 };
-use crate::model::{Equations, StateRef, TangentWeights, Tuning};
+use crate::model::spec::{key_positive, physical_key, DeviceKind, DeviceSpec, Keys, TuningTarget};
+use crate::model::system::{StateRef, TangentWeights, Tuning};
 use crate::numbers::show;
 
 /// Density used when `density_kg_m3` is not given: water, kg/m³.
@@ -82,7 +84,7 @@ impl Device for LiquidColumn {
         self.rho_a() * self.length_m
     }
 
-    fn validate(&self, floors: usize) -> Result<(), String> {
+    fn validate(&self, floors: usize) -> Result<(), Invalid> {
         validate_common(self.floor, self.mass_kg(), floors)?;
         positive("liquid column length", self.length_m, "m")?;
         positive("horizontal length", self.horizontal_length_m, "m")?;
@@ -100,14 +102,15 @@ impl Device for LiquidColumn {
                 show(crate::numbers::tidy(self.area_m2)),
                 show(crate::numbers::tidy(width)),
                 show(crate::numbers::tidy(self.horizontal_length_m))
-            ));
+            ).into());
         }
         if self.horizontal_length_m >= self.length_m {
             return Err(format!(
                 "horizontal length {} m must be shorter than the liquid length {} m (the columns need liquid)",
                 show(self.horizontal_length_m),
                 show(self.length_m)
-            ));
+            )
+            .into());
         }
         Ok(())
     }
@@ -244,7 +247,7 @@ impl Device for LiquidColumn {
 }
 
 #[derive(Debug, Clone, Copy)]
-struct Spec {
+pub struct Spec {
     /// (L, B, A, ξ) under `tuning = "manual"`.
     manual: Option<(f64, f64, f64, f64)>,
     /// B / L of a tuned column.
@@ -258,8 +261,8 @@ impl Spec {
         &self,
         floor: usize,
         (length_m, horizontal_length_m, area_m2, head_loss): (f64, f64, f64, f64),
-    ) -> Absorber {
-        Absorber::new(LiquidColumn {
+    ) -> LiquidColumn {
+        LiquidColumn {
             floor,
             length_m,
             horizontal_length_m,
@@ -267,11 +270,13 @@ impl Spec {
             density_kg_m3: self.density_kg_m3,
             head_loss,
             linearisation_velocity_m_s: self.linearisation_velocity_m_s,
-        })
+        }
     }
 }
 
 impl DeviceSpec for Spec {
+    type Device = LiquidColumn;
+
     fn linear_under(&self, equations: Equations) -> bool {
         equations == Equations::Linear || self.manual.is_some_and(|m| m.3 == 0.0)
     }
@@ -284,13 +289,13 @@ impl DeviceSpec for Spec {
         self.manual.map(|(l, _, a, _)| self.density_kg_m3 * a * l)
     }
 
-    fn manual(&self, t: &TuningTarget) -> Absorber {
+    fn manual(&self, t: &TuningTarget) -> LiquidColumn {
         self.column(t.floor, self.manual.unwrap_or((1.0, 0.5, 1.0, 0.0)))
     }
 
     /// `L = 2g / ω_d²`, `B = (B/L) L`, `A = m / (ρ L)`, and the head loss whose harmonic
     /// linearisation at V gives ζ: `ξ = 3π ζ L ω_d / (2V)`.
-    fn tuned(&self, t: &TuningTarget, tuning: Tuning) -> Absorber {
+    fn tuned(&self, t: &TuningTarget, tuning: Tuning) -> LiquidColumn {
         let w = tuning.frequency_ratio * t.omega_rad_s;
         let l = 2.0 * t.gravity_m_s2 / (w * w);
         let area = t.mass_kg / (self.density_kg_m3 * l);
@@ -316,11 +321,13 @@ impl DeviceSpec for Spec {
 pub struct Kind;
 
 impl DeviceKind for Kind {
+    type Spec = Spec;
+
     fn name(&self) -> &'static str {
         "liquid-column"
     }
 
-    fn parse(&self, keys: &mut Keys, tuning: &str) -> Result<Box<dyn DeviceSpec>, String> {
+    fn parse(&self, keys: &mut Keys, tuning: &str) -> Result<Spec, Invalid> {
         let length = physical_key(keys, "length_m", tuning, false)?;
         let horizontal = physical_key(keys, "horizontal_length_m", tuning, false)?;
         let area = physical_key(keys, "area_m2", tuning, false)?;
@@ -339,14 +346,17 @@ impl DeviceKind for Kind {
                 return Err("horizontal_ratio is for a tuned column; a manual one gives horizontal_length_m".into())
             }
             (Some(r), None) if r > 0.0 && r < 1.0 => r,
-            (Some(r), None) => return Err(format!("horizontal_ratio = {} must be between 0 and 1 (B < L)", show(r))),
+            (Some(r), None) => {
+                return Err(format!("horizontal_ratio = {} must be between 0 and 1 (B < L)", show(r)).into())
+            }
             (None, Some((l, b, _, _))) => b / l,
             (None, None) => {
                 return Err(format!(
                     "a liquid column tuned by tuning = \"{tuning}\" needs horizontal_ratio (B/L, between 0 and 1)"
-                ))
+                )
+                .into())
             }
         };
-        Ok(Box::new(Spec { manual, horizontal_ratio, density_kg_m3, linearisation_velocity_m_s }))
+        Ok(Spec { manual, horizontal_ratio, density_kg_m3, linearisation_velocity_m_s })
     }
 }

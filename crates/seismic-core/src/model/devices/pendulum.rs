@@ -1,12 +1,14 @@
 //! The pendulum absorber (docs/model.md §2): a point mass on a rigid rod of length R pivoted on
 //! its floor, with a rotational damper at the pivot; its DOF is the angle θ (rad).
 
+use crate::error::Invalid;
 use crate::lanes::Real;
 use crate::model::device::{
-    non_negative, physical_key, positive, validate_common, Absorber, Attachment, Coefficients, Device, DeviceKind,
-    DeviceSpec, Keys, Parameter, StrokeMeasure, TuningTarget, COEFFICIENTS,
+    non_negative, positive, validate_common, Attachment, Coefficients, Device, Equations, Parameter, StrokeMeasure,
+    COEFFICIENTS,
 };
-use crate::model::{Equations, StateRef, TangentWeights, Tuning};
+use crate::model::spec::{physical_key, DeviceKind, DeviceSpec, Keys, TuningTarget};
+use crate::model::system::{StateRef, TangentWeights, Tuning};
 use crate::numbers::show;
 
 /// Longest pendulum accepted, m: beyond anything built (the largest building pendulums are a
@@ -52,7 +54,7 @@ impl Device for Pendulum {
         self.mass_kg
     }
 
-    fn validate(&self, floors: usize) -> Result<(), String> {
+    fn validate(&self, floors: usize) -> Result<(), Invalid> {
         validate_common(self.floor, self.mass_kg, floors)?;
         positive("pendulum length", self.length_m, "m")?;
         non_negative("pendulum damping", self.damping_nms, "N·m·s")?;
@@ -60,13 +62,15 @@ impl Device for Pendulum {
             return Err(format!(
                 "pendulum length {} m is shorter than anything physical (limit {MIN_PENDULUM_LENGTH_M} m)",
                 show(self.length_m)
-            ));
+            )
+            .into());
         }
         if self.length_m > MAX_PENDULUM_LENGTH_M {
             return Err(format!(
                 "pendulum length {} m is longer than anything physical (limit {MAX_PENDULUM_LENGTH_M} m)",
                 show(self.length_m)
-            ));
+            )
+            .into());
         }
         Ok(())
     }
@@ -186,11 +190,13 @@ impl Device for Pendulum {
 
 /// A pendulum request: the manual length and damping, if given.
 #[derive(Debug, Clone, Copy)]
-struct Spec {
+pub struct Spec {
     manual: Option<(f64, f64)>,
 }
 
 impl DeviceSpec for Spec {
+    type Device = Pendulum;
+
     fn linear_under(&self, equations: Equations) -> bool {
         equations == Equations::Linear
     }
@@ -199,18 +205,18 @@ impl DeviceSpec for Spec {
         "pendulum"
     }
 
-    fn manual(&self, t: &TuningTarget) -> Absorber {
+    fn manual(&self, t: &TuningTarget) -> Pendulum {
         let (floor, mass_kg) = (t.floor, t.mass_kg);
         let (length_m, damping_nms) = self.manual.unwrap_or((1.0, 0.0));
-        Absorber::new(Pendulum { floor, mass_kg, length_m, damping_nms })
+        Pendulum { floor, mass_kg, length_m, damping_nms }
     }
 
     /// `R = g/ω_d²`, `c_d1 = 2ζ m ω_d R²` (docs/model.md §4).
-    fn tuned(&self, t: &TuningTarget, tuning: Tuning) -> Absorber {
+    fn tuned(&self, t: &TuningTarget, tuning: Tuning) -> Pendulum {
         let w = tuning.frequency_ratio * t.omega_rad_s;
         let length_m = t.gravity_m_s2 / (w * w);
         let damping_nms = 2.0 * tuning.damping_ratio * t.mass_kg * w * length_m * length_m;
-        Absorber::new(Pendulum { floor: t.floor, mass_kg: t.mass_kg, length_m, damping_nms })
+        Pendulum { floor: t.floor, mass_kg: t.mass_kg, length_m, damping_nms }
     }
 }
 
@@ -218,13 +224,15 @@ impl DeviceSpec for Spec {
 pub struct Kind;
 
 impl DeviceKind for Kind {
+    type Spec = Spec;
+
     fn name(&self) -> &'static str {
         "pendulum"
     }
 
-    fn parse(&self, keys: &mut Keys, tuning: &str) -> Result<Box<dyn DeviceSpec>, String> {
+    fn parse(&self, keys: &mut Keys, tuning: &str) -> Result<Spec, Invalid> {
         let length = physical_key(keys, "length_m", tuning, false)?;
         let damping = physical_key(keys, "damping_nms", tuning, true)?;
-        Ok(Box::new(Spec { manual: length.zip(damping) }))
+        Ok(Spec { manual: length.zip(damping) })
     }
 }

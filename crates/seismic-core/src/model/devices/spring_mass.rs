@@ -1,12 +1,14 @@
 //! The spring-mass absorber (a classical tuned mass): a mass joined to its floor by a spring
 //! and a dashpot; its DOF is the mass's displacement relative to the ground (m).
 
+use crate::error::Invalid;
 use crate::lanes::Real;
 use crate::model::device::{
-    non_negative, physical_key, positive, validate_common, Absorber, Attachment, Coefficients, Device, DeviceKind,
-    DeviceSpec, Keys, Parameter, StrokeMeasure, TuningTarget, COEFFICIENTS,
+    non_negative, positive, validate_common, Attachment, Coefficients, Device, Equations, Parameter, StrokeMeasure,
+    COEFFICIENTS,
 };
-use crate::model::{Equations, StateRef, TangentWeights, Tuning};
+use crate::model::spec::{physical_key, DeviceKind, DeviceSpec, Keys, TuningTarget};
+use crate::model::system::{StateRef, TangentWeights, Tuning};
 
 /// A mass `mass_kg` on `floor` with a spring `stiffness_n_per_m` and a dashpot `damping_ns_per_m`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,7 +34,7 @@ impl Device for SpringMass {
         self.mass_kg
     }
 
-    fn validate(&self, floors: usize) -> Result<(), String> {
+    fn validate(&self, floors: usize) -> Result<(), Invalid> {
         validate_common(self.floor, self.mass_kg, floors)?;
         positive("absorber stiffness", self.stiffness_n_per_m, "N/m")?;
         non_negative("absorber damping", self.damping_ns_per_m, "N·s/m")
@@ -121,30 +123,32 @@ impl Device for SpringMass {
 
 /// A spring-mass request: the manual stiffness and damping, if given.
 #[derive(Debug, Clone, Copy)]
-struct Spec {
+pub struct Spec {
     manual: Option<(f64, f64)>,
 }
 
 impl DeviceSpec for Spec {
+    type Device = SpringMass;
+
     fn kind(&self) -> &'static str {
         "spring-mass"
     }
 
-    fn manual(&self, t: &TuningTarget) -> Absorber {
+    fn manual(&self, t: &TuningTarget) -> SpringMass {
         let (floor, mass_kg) = (t.floor, t.mass_kg);
         let (stiffness_n_per_m, damping_ns_per_m) = self.manual.unwrap_or((1.0, 0.0));
-        Absorber::new(SpringMass { floor, mass_kg, stiffness_n_per_m, damping_ns_per_m })
+        SpringMass { floor, mass_kg, stiffness_n_per_m, damping_ns_per_m }
     }
 
     /// `k = m ω_d²`, `c = 2ζ m ω_d` (docs/model.md §4).
-    fn tuned(&self, t: &TuningTarget, tuning: Tuning) -> Absorber {
+    fn tuned(&self, t: &TuningTarget, tuning: Tuning) -> SpringMass {
         let w = tuning.frequency_ratio * t.omega_rad_s;
-        Absorber::new(SpringMass {
+        SpringMass {
             floor: t.floor,
             mass_kg: t.mass_kg,
             stiffness_n_per_m: t.mass_kg * w * w,
             damping_ns_per_m: 2.0 * tuning.damping_ratio * t.mass_kg * w,
-        })
+        }
     }
 }
 
@@ -152,13 +156,15 @@ impl DeviceSpec for Spec {
 pub struct Kind;
 
 impl DeviceKind for Kind {
+    type Spec = Spec;
+
     fn name(&self) -> &'static str {
         "spring-mass"
     }
 
-    fn parse(&self, keys: &mut Keys, tuning: &str) -> Result<Box<dyn DeviceSpec>, String> {
+    fn parse(&self, keys: &mut Keys, tuning: &str) -> Result<Spec, Invalid> {
         let stiffness = physical_key(keys, "stiffness_n_per_m", tuning, false)?;
         let damping = physical_key(keys, "damping_ns_per_m", tuning, true)?;
-        Ok(Box::new(Spec { manual: stiffness.zip(damping) }))
+        Ok(Spec { manual: stiffness.zip(damping) })
     }
 }
