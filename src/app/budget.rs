@@ -1,6 +1,8 @@
 //! The work budget: how many analysis steps a command asks for, checked before it starts.
 
-use super::*;
+use super::imports::*;
+use super::steps::{shortest_period_s, STEPS_PER_SHORTEST_PERIOD};
+use crate::scenario::in_scenario;
 
 /// The tuning rule each absorber of the scenario is designed by in `run`.
 pub(crate) fn absorber_rule(scenario: &Scenario) -> Vec<TuningName> {

@@ -1,7 +1,11 @@
 //! `seismic design` and `seismic frf`: every design method side by side, with the paper's own
 //! GA point where the scenario is the paper's case, and the frequency responses.
 
-use super::*;
+use super::budget::{check_work, runs_of_design};
+use super::imports::*;
+use super::j1::J1Evaluator;
+use super::records::{check_records, load_records};
+use crate::scenario::in_scenario;
 
 /// The paper's GA design (Table 3): (f1, ζ1) of the pendulum and (f2, ζ2) of the spring-mass.
 pub const PAPER_GA_TUNINGS: [Tuning; 2] =

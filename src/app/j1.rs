@@ -1,7 +1,8 @@
 //! J1 of candidate absorbers under the scenario's records, with the uncontrolled peaks computed
 //! once (what the sweeps and the J1-minimising design call many times).
 
-use super::*;
+use super::imports::*;
+use super::steps::{nonzero_response, simulate, simulate_lanes, step_control, substeps};
 use std::sync::Arc;
 
 /// J1 and the peaks behind it, for one record.

@@ -1,7 +1,7 @@
 //! The scenario's records: loading them (files, built-ins, generated, scaled to a target) and
 //! the checks that refuse a record before any work.
 
-use super::*;
+use super::imports::*;
 
 /// Smallest peak ground acceleration analysed, m/s²: below it the responses fall towards the
 /// floating-point underflow range, where J1 (a ratio of two of them) loses its meaning.

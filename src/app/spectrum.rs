@@ -1,6 +1,6 @@
 //! `seismic spectrum`: response spectra of the scenario's records.
 
-use super::*;
+use super::imports::*;
 
 /// Everything `seismic spectrum` computed.
 #[derive(Debug, Clone)]

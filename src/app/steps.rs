@@ -1,7 +1,7 @@
 //! Step selection and stepping: the starting analysis step of a model, the step control, and
 //! the one call that steps a model by the scenario's integrator.
 
-use super::*;
+use super::imports::*;
 use crate::lanes::{with_lanes, Real, WithLanes};
 use crate::metrics::LanePeaks;
 use crate::model::packed::{with_dofs, Packed, WithDofs};

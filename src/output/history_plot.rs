@@ -2,8 +2,8 @@
 //! by its peak without absorbers, with and without them (the paper's regression quantity); each
 //! absorber's own coordinate (pendulum angle, stroke); and the absolute floor accelerations.
 
+use super::csv_out::{history_columns, history_values};
 use super::figure::{self, subscript, Axis, Figure, Line, Mark, Markers, Panel, Plot};
-use super::{history_columns, history_values};
 use crate::app::RunReport;
 use crate::error::Result;
 

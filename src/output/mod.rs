@@ -32,23 +32,6 @@ use std::path::{Path, PathBuf};
 use crate::app::{DesignComparison, FrfReport, RunReport};
 use crate::error::Result;
 
-/// "<record>, scale s" for a title: the scale on the file's samples (the record's own `scale`
-/// times a sweep's `scale`).
-pub(crate) fn under(spec: &crate::scenario::RecordSpec, scale: f64) -> String {
-    format!("{}, scale {}", spec.title(), crate::numbers::show(crate::numbers::tidy(spec.scale * scale)))
-}
-
-/// The J1 axis label for `scenario`'s response floor.
-pub(crate) fn j1_label(scenario: &crate::scenario::Scenario) -> String {
-    let r = figure::subscript(scenario.analysis.response_floor);
-    format!("J1 = max|x{r}| / max|x{r}| without absorbers (-)")
-}
-
-/// The J1 = 1 reference line (the absorbers change nothing).
-pub(crate) fn no_change() -> figure::Mark {
-    figure::Mark { axis: figure::Axis::Y, at: 1.0, label: "J1 = 1: no reduction".into() }
-}
-
 /// Writes `summary.json` and one `<record>.csv` per record into `out`; returns the paths.
 pub fn write_run(report: &RunReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let mut files = vec![("summary.json".to_string(), summary_json(report)?)];

@@ -7,7 +7,6 @@ use std::path::Path;
 use serde_json::json;
 
 use super::figure::{self, subscript, Figure, HeatMap, Line, Markers, Panel, Plot};
-use super::{j1_label, no_change, under};
 use crate::error::{Error, Result};
 use crate::scenario::{Scenario, SweepMode};
 use crate::sweep::SweepRow;
@@ -348,4 +347,21 @@ pub fn sweep_table(scenario: &Scenario, rows: &[SweepRow]) -> String {
         let _ = writeln!(s, "{failed} of {} rows failed (see the status column of j1_table.csv)", rows.len());
     }
     s
+}
+
+/// "<record>, scale s" for a title: the scale on the file's samples (the record's own `scale`
+/// times a sweep's `scale`).
+fn under(spec: &crate::scenario::RecordSpec, scale: f64) -> String {
+    format!("{}, scale {}", spec.title(), crate::numbers::show(crate::numbers::tidy(spec.scale * scale)))
+}
+
+/// The J1 axis label for `scenario`'s response floor.
+fn j1_label(scenario: &crate::scenario::Scenario) -> String {
+    let r = subscript(scenario.analysis.response_floor);
+    format!("J1 = max|x{r}| / max|x{r}| without absorbers (-)")
+}
+
+/// The J1 = 1 reference line (the absorbers change nothing).
+fn no_change() -> figure::Mark {
+    figure::Mark { axis: figure::Axis::Y, at: 1.0, label: "J1 = 1: no reduction".into() }
 }

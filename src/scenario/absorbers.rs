@@ -1,7 +1,7 @@
 //! `[[absorbers]]`: the common keys (kind, floor, mode, mass, tuning), the rest handed to the
 //! kind found in the registry.
 
-use super::*;
+use super::checks::*;
 
 /// Takes the value of `key` from `table` as `T`, naming the key on a type error.
 pub(crate) fn take_typed<T: serde::de::DeserializeOwned>(

@@ -1,7 +1,7 @@
 //! `[analysis]`: the integrator and its rule parameters, the step, the device equations,
 //! accuracy and the work limit.
 
-use super::*;
+use super::checks::*;
 
 /// Time integrator named in a scenario.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]

@@ -1,7 +1,7 @@
 //! `[building]`: floor masses and storey stiffnesses (given or from the columns) and damping;
 //! the defaults are the paper's Table 1.
 
-use super::*;
+use super::checks::*;
 
 /// Paper Table 1: floor masses, kg.
 pub const PAPER_FLOOR_MASSES_KG: [f64; 2] = [3.035, 3.010];

@@ -1,6 +1,6 @@
 //! `[design]`: the optimisers' settings and what the design and FRF reports show.
 
-use super::*;
+use super::checks::*;
 
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -38,17 +38,6 @@ pub struct DesignReport {
     /// Whether the FRF figures' amplitude axis is logarithmic (`frf_amplitude = "log"`, the
     /// default) or linear (`"linear"`).
     pub frf_log_amplitude: bool,
-}
-
-pub(crate) fn ordered_pair(key: &str, p: [f64; 2]) -> std::result::Result<(f64, f64), String> {
-    if !(p[0].is_finite() && p[1].is_finite()) || p[0] > p[1] {
-        return Err(format!(
-            "{key} = [{}, {}]: the lower bound must not exceed the upper",
-            crate::numbers::show(p[0]),
-            crate::numbers::show(p[1])
-        ));
-    }
-    Ok((p[0], p[1]))
 }
 
 pub(crate) fn design(d: RawDesign) -> std::result::Result<(DesignSettings, DesignReport), String> {

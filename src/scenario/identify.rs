@@ -1,6 +1,6 @@
 //! `[identify]`: how a measurement is read and what is fitted.
 
-use super::*;
+use super::checks::*;
 
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -1,6 +1,6 @@
 //! `[[records]]`: record files, suites, components, generated records, scaling; their names.
 
-use super::*;
+use super::checks::*;
 
 /// Record names that would collide with a file some command writes (`<record>.csv` beside
 /// `summary.json`, `frf.csv`, `j1_table.csv`, ...): the stems of every fixed output name and

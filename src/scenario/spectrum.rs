@@ -1,6 +1,6 @@
 //! `[spectrum]` and `[scaling]`: response-spectrum settings and the suite's scaling to a target.
 
-use super::*;
+use super::checks::*;
 
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -1,7 +1,7 @@
 //! `[sweep]`: the mass-ratio lines or grid, the designs and the scales (with the default sweep of
 //! each ratio from 1x to 4x its value when the section is absent).
 
-use super::*;
+use super::checks::*;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

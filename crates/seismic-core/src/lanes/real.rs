@@ -11,14 +11,14 @@ use std::ops::{
 /// copy does the same operations, so gives the same bits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Build {
-    /// The AVX2 copy where the CPU has it ([`avx2`]), else the default build's (`f64`: one
+    /// The AVX2 copy where the CPU has it ([`avx2`](super::avx2)), else the default build's (`f64`: one
     /// design).
     Detected,
     /// The default build's ([`F64x4`]).
     Portable,
-    /// The AVX2 copy (`Avx4`, made only where [`avx2`] holds).
+    /// The AVX2 copy (`Avx4`, made only where [`avx2`](super::avx2) holds).
     Avx2,
-    /// The AVX-512 copy (`Avx8`, made only where [`avx512`] holds).
+    /// The AVX-512 copy (`Avx8`, made only where [`avx512`](super::avx512) holds).
     Avx512,
 }
 

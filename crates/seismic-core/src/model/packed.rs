@@ -1,7 +1,7 @@
 //! A [`Structure`]'s equations with its DOF count `N` fixed at compile time and no allocation:
 //! the form the fixed-size integrator ([`crate::solver::lockstep`]) steps, for one design
 //! (`T = f64`) or for several designs of the same layout stepped in lockstep, one per lane of
-//! `T` ([`crate::lanes`]). Every device adds its terms through [`Device::add_terms`](super::Device::add_terms), the same
+//! `T` ([`crate::lanes`]). Every device adds its terms through [`Device::add_terms`], the same
 //! code the general model uses.
 
 use super::device::{Attachment, Device, COEFFICIENTS};
@@ -103,7 +103,7 @@ impl<T: Real, const N: usize> Packed<T, N> {
 
     /// The DOF whose tangent row and column are the only entries that change with the state,
     /// where exactly one device is nonlinear: a device's state-dependent tangent entries lie in
-    /// its own DOF's row and column ([`Device::add_terms`](super::Device::add_terms)), so the
+    /// its own DOF's row and column ([`Device::add_terms`]), so the
     /// rest of the tangent is the same at every state of a step size. None for a linear model
     /// and for several nonlinear devices.
     pub fn varying_dof(&self) -> Option<usize> {

@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 
 /// Frequency ratio `f = ω_d / Ω` and damping ratio `ζ` of an absorber (both -): what the
-/// closed-form rules and the optimisers choose, and what a [`DeviceSpec`] turns into a device.
+/// closed-form rules and the optimisers choose, and what a [`DeviceSpec`](super::spec::DeviceSpec) turns into a device.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tuning {
     /// Absorber frequency over the target mode's frequency.

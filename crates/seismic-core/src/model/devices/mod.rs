@@ -1,6 +1,6 @@
 //! The registry of device kinds: one file per kind (its device, its request and its entry), and
 //! here its variant in [`AnyDevice`] and [`AnySpec`] and its entry in the kinds' list: one line
-//! in [`kinds!`]. Scenarios find a kind by its name ([`kind`]); everything else sees only the
+//! in `kinds!`. Scenarios find a kind by its name ([`kind`]); everything else sees only the
 //! [`Device`] trait, an [`Absorber`] and an [`AnySpec`].
 
 pub mod inerter;
