@@ -2,7 +2,8 @@
 //! and of the bare building, reported as steps per second by criterion (elements = design
 //! steps): the general driver (`general`), the fixed-size path a single `seismic run` takes
 //! (`single`), four designs stepped in lockstep lanes (`lanes`), and where the CPU has AVX-512
-//! eight (`lanes8`, as a sweep steps them there).
+//! eight (`lanes8`, as a sweep steps them there); HHT-α (α = −0.1) on the nonlinear model by the
+//! general driver (`hht/general`) and on the fixed-size path (`hht/single`).
 //! One thread throughout (no rayon inside a run; `RAYON_NUM_THREADS` changes nothing).
 
 #[path = "../tests/common/designs.rs"]
@@ -16,8 +17,8 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use seismic::app;
 use seismic::metrics::{Layout, ResponseRecorder};
 use seismic::model::{Equations, Model, Structure};
-use seismic::scenario::Scenario;
-use seismic::solver::{Newmark, NewmarkSettings};
+use seismic::scenario::{IntegratorName, Scenario};
+use seismic::solver::{hht, transient, Newmark, NewmarkSettings};
 
 fn benches(c: &mut Criterion) {
     let s = Scenario::load(Path::new("scenarios/kobe.toml")).unwrap();
@@ -62,6 +63,24 @@ fn benches(c: &mut Criterion) {
             });
         }
     }
+    let model = Structure::new(&s.building, design(&s, 1.0), Equations::Nonlinear, 9.81).unwrap();
+    let n = app::substeps(&model, ground.dt_s(), None);
+    let mut analysis = s.analysis.clone();
+    (analysis.integrator, analysis.alpha) = (IntegratorName::Hht, -0.1);
+    group.throughput(Throughput::Elements(ground.step_count(n) as u64));
+    group.bench_function("hht/general", |b| {
+        b.iter(|| {
+            let mut rec = ResponseRecorder::new(Layout::of(&model, 2), model.dof_count(), None);
+            let driver = NewmarkSettings::default().driver();
+            transient::integrate(&model, &hht(-0.1), &driver, &ground, n, &mut rec).unwrap()
+        })
+    });
+    group.bench_function("hht/single", |b| {
+        b.iter(|| {
+            let mut rec = ResponseRecorder::new(Layout::of(&model, 2), model.dof_count(), None);
+            app::simulate(&model, &ground, n, &analysis, &mut rec).unwrap()
+        })
+    });
     let bare = Structure::bare(&s.building, 9.81).unwrap();
     let n = app::substeps(&bare, ground.dt_s(), None);
     group.throughput(Throughput::Elements(ground.step_count(n) as u64));

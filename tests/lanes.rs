@@ -134,7 +134,10 @@ fn batched_samples_equal_one_at_a_time_samples() {
     let mut failing = s.analysis.clone();
     failing.newmark.newton.max_iterations = 1;
     failing.newmark.newton.tolerance = 1e-12;
-    for a in [&s.analysis, &failing] {
+    // HHT-α's weighted residual in lanes too.
+    let mut hht = s.analysis.clone();
+    (hht.integrator, hht.alpha) = (seismic::scenario::IntegratorName::Hht, -0.1);
+    for a in [&s.analysis, &failing, &hht] {
         let batched = J1Evaluator::new(&bare, &records, a, s.storey_height_m).evaluate_all(&designs, 0);
         let single = J1Evaluator::new(&bare, &records, a, s.storey_height_m);
         for (d, b) in designs.iter().zip(&batched) {
@@ -161,6 +164,44 @@ fn the_fixed_size_path_agrees_with_the_general_driver() {
         let general = rec.finish().0;
         for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
             assert!((x / y - 1.0).abs() < 1e-9, "{equations:?}: {x} against {y}");
+        }
+    }
+}
+
+#[test]
+fn hht_and_generalised_alpha_take_the_fixed_size_path_and_agree_with_the_general_driver() {
+    // The weighted residual of HHT-α and generalised-α on the fixed-size path (what `seismic
+    // run` takes) against the general driver's (dense storage, its own rule code), on the
+    // nonlinear paper model under Kobe (the pendulum goes over the top) and the linear one.
+    let s = scenario("kobe");
+    let ground = app::load_records(&s).unwrap().remove(0);
+    let rules = [
+        (seismic::scenario::IntegratorName::Hht, seismic::solver::hht(-0.1)),
+        (seismic::scenario::IntegratorName::GeneralizedAlpha, seismic::solver::generalized_alpha(0.8)),
+    ];
+    for equations in [Equations::Nonlinear, Equations::Linear] {
+        let model = &structures(&s, &[1.0], equations)[0];
+        let n = app::substeps(model, ground.dt_s(), None);
+        for (integrator, rule) in rules {
+            let mut a = s.analysis.clone();
+            (a.equations, a.integrator, a.alpha, a.rho_inf) = (equations, integrator, -0.1, 0.8);
+            let driver = a.newmark.driver();
+            let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
+            let mut rec = ResponseRecorder::new(Layout::of(model, 2), 4, None);
+            let outcome =
+                seismic::solver::lockstep::integrate(&packed, &rule, &driver, &ground, n, &mut rec).unwrap();
+            assert!(outcome.failures[0].is_none(), "{:?}", outcome.failures);
+            let fixed = rec.finish().0;
+            let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
+            let general_stats =
+                seismic::solver::transient::integrate(model, &rule, &driver, &ground, n, &mut rec).unwrap();
+            let general = rec.finish().0;
+            for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
+                assert!((x / y - 1.0).abs() < 1e-9, "{equations:?} {}: {x} against {y}", rule.name);
+            }
+            assert_eq!(outcome.stats, general_stats, "{equations:?} {}", rule.name);
+            // What `seismic run` takes for this integrator: the fixed-size path, bit for bit.
+            assert_eq!(alone(model, &ground, n, &a).unwrap(), fixed, "{equations:?} {}", rule.name);
         }
     }
 }
@@ -245,7 +286,9 @@ fn fixed_path<const N: usize>(
 ) -> (seismic::solver::IntegrationStats, Peaks) {
     let packed = seismic::model::Packed::<f64, N>::new(&[model]).unwrap();
     let mut rec = ResponseRecorder::new(Layout::of(model, 2), N, None);
-    let outcome = seismic::solver::lockstep::integrate(&packed, settings, ground, n, &mut rec).unwrap();
+    let outcome =
+        seismic::solver::lockstep::integrate(&packed, &settings.rule(), &settings.driver(), ground, n, &mut rec)
+            .unwrap();
     assert!(outcome.failures[0].is_none(), "{:?}", outcome.failures);
     (outcome.stats, rec.finish().0)
 }
@@ -357,7 +400,9 @@ fn newton_iterations_count_the_converged_solves_on_both_paths() {
     let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
     let counting = Counting { ground: &shifted, halvings: Default::default() };
     let mut rec = ResponseRecorder::new(Layout::of(model, 2), 4, None);
-    let outcome = seismic::solver::lockstep::integrate(&packed, &settings, &counting, n, &mut rec).unwrap();
+    let outcome =
+        seismic::solver::lockstep::integrate(&packed, &settings.rule(), &settings.driver(), &counting, n, &mut rec)
+            .unwrap();
     assert!(outcome.failures[0].is_none());
     let fixed = (outcome.stats, counting.halvings.into_inner());
     let counting = Counting { ground: &shifted, halvings: Default::default() };

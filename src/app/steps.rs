@@ -5,7 +5,7 @@ use super::imports::*;
 use crate::lanes::{with_lanes, Real, WithLanes};
 use crate::metrics::LanePeaks;
 use crate::model::packed::{with_dofs, Packed, WithDofs};
-use crate::solver::{lockstep, IntegrationError, NewmarkSettings};
+use crate::solver::{lockstep, AlphaFamily, DriverSettings, IntegrationError};
 
 /// Starting analysis steps per shortest natural period of the linearised model; the step
 /// control ([`crate::accuracy`]) refines from there until the estimated error meets the target.
@@ -60,9 +60,21 @@ pub fn shortest_period_s(model: &impl Model) -> f64 {
     }
 }
 
-/// Steps `model` through `ground` with the scenario's integrator. Newmark on a model of at
-/// most [`MAX_PACKED_DOFS`](crate::model::MAX_PACKED_DOFS) DOFs takes the fixed-size path ([`lockstep`]), larger models the
-/// general driver.
+/// The scenario's integrator as a member of the Newmark family (Newmark-β, HHT-α,
+/// generalised-α); None for Dop853 and the exact solution.
+pub fn alpha_rule(a: &AnalysisSettings) -> Option<AlphaFamily> {
+    match a.integrator {
+        IntegratorName::Newmark => Some(a.newmark.rule()),
+        IntegratorName::Hht => Some(hht(a.alpha)),
+        IntegratorName::GeneralizedAlpha => Some(generalized_alpha(a.rho_inf)),
+        IntegratorName::Dopri | IntegratorName::Exact => None,
+    }
+}
+
+/// Steps `model` through `ground` with the scenario's integrator. Every rule of the Newmark
+/// family on a model of at most [`MAX_PACKED_DOFS`](crate::model::MAX_PACKED_DOFS) DOFs takes
+/// the fixed-size path ([`lockstep`]), larger models the general driver (the same algorithm on
+/// dense storage).
 pub fn simulate(
     model: &Structure,
     ground: &GroundMotion,
@@ -71,30 +83,31 @@ pub fn simulate(
     recorder: &mut impl Recorder,
 ) -> Result<IntegrationStats> {
     let driver = a.newmark.driver();
-    let stats = match a.integrator {
-        IntegratorName::Newmark => {
-            let fixed = Alone { model, ground, substeps, settings: &a.newmark, recorder: &mut *recorder };
+    let stats = match (a.integrator, alpha_rule(a)) {
+        (IntegratorName::Dopri, _) => dopri::integrate(model, ground, substeps, &a.dopri, recorder)?,
+        (IntegratorName::Exact, _) => exact::integrate(&LinearSystem::at_rest(model), ground, substeps, recorder)?,
+        (integrator, Some(rule)) => {
+            let fixed = Alone { model, ground, substeps, rule: &rule, settings: &driver, recorder: &mut *recorder };
             match with_dofs(model.dof_count(), fixed).flatten() {
                 Some(outcome) => outcome?,
-                None => Newmark::new(a.newmark).integrate(model, ground, substeps, recorder)?,
+                None if integrator == IntegratorName::Newmark => {
+                    Newmark::new(a.newmark).integrate(model, ground, substeps, recorder)?
+                }
+                None => transient::integrate(model, &rule, &driver, ground, substeps, recorder)?,
             }
         }
-        IntegratorName::Hht => transient::integrate(model, &hht(a.alpha), &driver, ground, substeps, recorder)?,
-        IntegratorName::GeneralizedAlpha => {
-            transient::integrate(model, &generalized_alpha(a.rho_inf), &driver, ground, substeps, recorder)?
-        }
-        IntegratorName::Dopri => dopri::integrate(model, ground, substeps, &a.dopri, recorder)?,
-        IntegratorName::Exact => exact::integrate(&LinearSystem::at_rest(model), ground, substeps, recorder)?,
+        (_, None) => unreachable!("every other integrator is of the Newmark family"),
     };
     Ok(stats)
 }
 
-/// One design stepped by the fixed-size Newmark path.
+/// One design stepped by the fixed-size path.
 struct Alone<'a, R> {
     model: &'a Structure,
     ground: &'a GroundMotion,
     substeps: usize,
-    settings: &'a NewmarkSettings,
+    rule: &'a AlphaFamily,
+    settings: &'a DriverSettings,
     recorder: &'a mut R,
 }
 
@@ -102,19 +115,21 @@ impl<R: Recorder> WithDofs for Alone<'_, R> {
     type Output = Option<std::result::Result<IntegrationStats, IntegrationError>>;
     fn call<const N: usize>(self) -> Self::Output {
         let packed = Packed::<f64, N>::new(&[self.model])?;
-        Some(lockstep::integrate(&packed, self.settings, self.ground, self.substeps, self.recorder).and_then(
-            |outcome| match outcome.failures.into_iter().flatten().next() {
-                Some(e) => Err(e),
-                None => Ok(outcome.stats),
-            },
-        ))
+        Some(
+            lockstep::integrate(&packed, self.rule, self.settings, self.ground, self.substeps, self.recorder).and_then(
+                |outcome| match outcome.failures.into_iter().flatten().next() {
+                    Some(e) => Err(e),
+                    None => Ok(outcome.stats),
+                },
+            ),
+        )
     }
 }
 
 /// Steps up to [`lanes::width`](crate::lanes::width) designs of one layout (`models`; eight
-/// where the CPU has AVX-512, else four) through `ground` in lockstep lanes by Newmark: per
+/// where the CPU has AVX-512, else four) through `ground` in lockstep lanes by the scenario's rule of the Newmark family: per
 /// design its peaks, or None where its lane stopped (run it alone: its error, or a halved step,
-/// is its own). None when the path does not apply: another integrator, more than
+/// is its own). None when the path does not apply: Dop853 or the exact solution, more than
 /// [`MAX_PACKED_DOFS`](crate::model::MAX_PACKED_DOFS) DOFs, layouts that differ, more designs
 /// than lanes.
 pub fn simulate_lanes(
@@ -123,20 +138,19 @@ pub fn simulate_lanes(
     substeps: usize,
     a: &AnalysisSettings,
 ) -> Result<Option<Vec<Option<Peaks>>>> {
-    let Some(first) = models.first() else { return Ok(None) };
-    if a.integrator != IntegratorName::Newmark {
-        return Ok(None);
-    }
-    let lanes = Lanes { models, ground, substeps, settings: &a.newmark, response_floor: a.response_floor };
+    let (Some(first), Some(rule)) = (models.first(), alpha_rule(a)) else { return Ok(None) };
+    let settings = a.newmark.driver();
+    let lanes = Lanes { models, ground, substeps, rule: &rule, settings: &settings, response_floor: a.response_floor };
     Ok(with_dofs(first.dof_count(), lanes).flatten().transpose()?)
 }
 
-/// Several designs stepped by the fixed-size Newmark path in lockstep.
+/// Several designs stepped by the fixed-size path in lockstep.
 struct Lanes<'a> {
     models: &'a [&'a Structure],
     ground: &'a GroundMotion,
     substeps: usize,
-    settings: &'a NewmarkSettings,
+    rule: &'a AlphaFamily,
+    settings: &'a DriverSettings,
     response_floor: usize,
 }
 
@@ -156,7 +170,7 @@ impl<const N: usize> WithLanes for LanesOf<'_, N> {
         let l = self.0;
         let packed = Packed::<T, N>::new(l.models)?;
         let mut rec = LanePeaks::<T>::new(Layout::of(l.models[0], l.response_floor), N);
-        Some(lockstep::integrate(&packed, l.settings, l.ground, l.substeps, &mut rec).map(|outcome| {
+        Some(lockstep::integrate(&packed, l.rule, l.settings, l.ground, l.substeps, &mut rec).map(|outcome| {
             let peaks = rec.finish();
             (0..l.models.len()).map(|i| outcome.failures[i].is_none().then(|| peaks[i].clone())).collect()
         }))

@@ -1,6 +1,7 @@
-//! Newmark-β on a [`Packed`] model: the transient driver's algorithm (constant-acceleration
-//! predictor, Newton with the default convergence test, step halving, a recorder per committed
-//! step) at a DOF count fixed at compile time, with no allocation in the step loop. `T = f64`
+//! The Newmark family (Newmark-β, HHT-α, generalised-α: an [`AlphaFamily`]) on a [`Packed`]
+//! model: the transient driver's algorithm (constant-acceleration predictor, Newton with the
+//! default convergence test, step halving, a recorder per committed step) at a DOF count fixed
+//! at compile time, with no allocation in the step loop. `T = f64`
 //! steps one design; `T = F64x4` (or `Avx4`, its AVX register form) steps four designs in
 //! lockstep, and `Avx8` (AVX-512) eight, one per lane, with every lane doing exactly the
 //! arithmetic of its design stepped alone: Newton iterates until every lane
@@ -18,9 +19,9 @@
 use super::analysis::{IntegrationStats, Recorder};
 use super::excitation::Excitation;
 use super::failure::{out_of_bounds, IntegrationError, DIVERGENCE_LIMIT};
-use super::newmark::{Newmark, NewmarkSettings};
 use super::newton::NewtonFailure;
-use super::rule::IntegrationRule;
+use super::rule::{AlphaFamily, IntegrationRule};
+use super::transient::DriverSettings;
 use crate::lanes::{Mask, Real};
 use crate::model::{Packed, StateRef, TangentWeights};
 
@@ -35,7 +36,8 @@ pub struct Outcome {
     pub failures: Vec<Option<IntegrationError>>,
 }
 
-/// The committed state at a step's start and the trial end velocities and accelerations.
+/// The committed state at a step's start, the trial end velocities and accelerations, and the
+/// state inside the step the residual is evaluated at (for HHT-α and generalised-α).
 #[derive(Debug, Clone, Copy)]
 struct State<T, const N: usize> {
     q0: [T; N],
@@ -43,6 +45,9 @@ struct State<T, const N: usize> {
     a0: [T; N],
     v1: [T; N],
     a1: [T; N],
+    qe: [T; N],
+    ve: [T; N],
+    ae: [T; N],
 }
 
 /// LU factors of a tangent without pivoting: unit-lower multipliers and the upper triangle in
@@ -238,7 +243,7 @@ fn norm<T: Real, const N: usize>(v: &[T; N]) -> (T, T::Mask) {
     (m, sum.finite())
 }
 
-/// Newmark's constants for one step size, formed once per size.
+/// The rule's constants for one step size, formed once per size.
 #[derive(Debug, Clone, Copy)]
 struct Constants<T> {
     step_s: f64,
@@ -250,13 +255,22 @@ struct Constants<T> {
     c_a: T,
     g0: T,
     g1: T,
-    /// The consistent tangent's weights, Newmark's own.
+    /// The consistent tangent's weights.
     weights: TangentWeights,
+    /// Whether the residual is evaluated inside the step (αm or αf not 0), with the weights
+    /// `1 − αf`, `αf` of q and q̇ and `1 − αm`, `αm` of q̈ at the step's end and start.
+    weighted: bool,
+    f1: T,
+    f0: T,
+    m1: T,
+    m0: T,
 }
 
 impl<T: Real> Constants<T> {
-    fn new(h: f64, s: &NewmarkSettings) -> Self {
-        let (b, g) = (s.beta, s.gamma);
+    fn new(h: f64, rule: &AlphaFamily) -> Self {
+        let (b, g) = (rule.beta, rule.gamma);
+        let (am, af) = (rule.alpha_m, rule.alpha_f);
+        let weighted = am != 0.0 || af != 0.0;
         Self {
             step_s: h,
             h: T::splat(h),
@@ -265,15 +279,38 @@ impl<T: Real> Constants<T> {
             c_a: T::splat(0.5 / b - 1.0),
             g0: T::splat(1.0 - g),
             g1: T::splat(g),
-            weights: Newmark::new(*s).weights(h),
+            // Newmark's own weights (the general driver's `Newmark` rule) where nothing is weighted.
+            weights: if weighted {
+                rule.weights(h)
+            } else {
+                TangentWeights { stiffness: 1.0, damping: g / (b * h), mass: 1.0 / (b * h * h) }
+            },
+            weighted,
+            f1: T::splat(1.0 - af),
+            f0: T::splat(af),
+            m1: T::splat(1.0 - am),
+            m0: T::splat(am),
+        }
+    }
+
+    /// The excitation where the residual is evaluated, from its values at the step's ends (the
+    /// general driver's arithmetic).
+    #[inline(always)]
+    fn excitation(&self, rule: &AlphaFamily, a_g0: f64, a_g1: f64) -> f64 {
+        let w = rule.excitation_weight();
+        if !self.weighted || w == 1.0 {
+            a_g1
+        } else {
+            w * a_g1 + (1.0 - w) * a_g0
         }
     }
 }
 
-/// Newmark-β over a packed model with the driver's settings.
+/// A rule of the Newmark family over a packed model with the driver's settings.
 struct Stepper<'m, T: Real, const N: usize, const LINEAR: bool> {
     model: &'m Packed<T, N>,
-    settings: &'m NewmarkSettings,
+    rule: &'m AlphaFamily,
+    settings: &'m DriverSettings,
     /// The last factors, and for a linear model the step (its bits) they belong to.
     factors: Factors<T, N>,
     cached: Option<u64>,
@@ -303,12 +340,20 @@ fn fail<M: Mask>(mask: M, failed: &mut M, done: &mut M, record: &mut [Option<New
 }
 
 impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
-    /// Newmark's `a1`, `v1` for trial end displacements `q1` over a step of `h` s.
+    /// Newmark's `a1`, `v1` for trial end displacements `q1` over a step of `h` s, and the
+    /// weighted evaluation state `x_{n+1−α} = (1−α) x_{n+1} + α x_n` where the rule has one.
     #[inline(always)]
     fn kinematics(c: &Constants<T>, q1: &[T; N], st: &mut State<T, N>) {
         for i in 0..N {
             st.a1[i] = (q1[i] - st.q0[i] - c.h * st.v0[i]) * c.c_q - c.c_a * st.a0[i];
             st.v1[i] = st.v0[i] + c.h * (c.g0 * st.a0[i] + c.g1 * st.a1[i]);
+        }
+        if c.weighted {
+            for i in 0..N {
+                st.qe[i] = c.f1 * q1[i] + c.f0 * st.q0[i];
+                st.ve[i] = c.f1 * st.v1[i] + c.f0 * st.v0[i];
+                st.ae[i] = c.m1 * st.a1[i] + c.m0 * st.a0[i];
+            }
         }
     }
 
@@ -326,7 +371,11 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
         k: Option<&mut [[T; N]; N]>,
     ) {
         Self::kinematics(c, q1, st);
-        let s = StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] };
+        let s = if c.weighted {
+            StateRef { q: &st.qe[..], v: &st.ve[..], a: &st.ae[..] }
+        } else {
+            StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] }
+        };
         match (k, &self.condensed) {
             // The rest of the tangent is in the condensed factors already.
             (Some(k), Some(condensed)) if !LINEAR && condensed.cached == Some(c.step_s.to_bits()) => {
@@ -376,9 +425,10 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
         }
     }
 
-    /// Solves one step to the excitation `a_g1` at its end for the lanes in `active`, from the
-    /// prediction in `q1`; converged lanes are held fixed while others iterate. Returns the
-    /// lanes that failed (why in `self.why`) and the tangent solves of the slowest lane.
+    /// Solves one step under the excitation `a_g1` where the rule evaluates the residual (the
+    /// step's end for Newmark) for the lanes in `active`, from the prediction in `q1`; converged
+    /// lanes are held fixed while others iterate. Returns the lanes that failed (why in
+    /// `self.why`) and the tangent solves of the slowest lane.
     #[inline(always)]
     fn newton(
         &mut self,
@@ -444,7 +494,8 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
 }
 
 /// Steps `model` from rest through `excitation` with `substeps` analysis steps per interval by
-/// Newmark-β with `settings`, committing every step to `recorder`. With one lane a failed step
+/// `rule` (Newmark-β, HHT-α or generalised-α) with the driver's `settings`, committing every
+/// step to `recorder`. With one lane a failed step
 /// is halved as the transient driver does; with several, a lane whose step fails stops (its
 /// error in [`Outcome::failures`]) and the others go on. Errs only when interrupted.
 ///
@@ -454,7 +505,8 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
 /// registers, or in the three-operand encoding for one design), so give the same bits.
 pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
-    settings: &NewmarkSettings,
+    rule: &AlphaFamily,
+    settings: &DriverSettings,
     excitation: &E,
     substeps: usize,
     recorder: &mut impl Recorder<T>,
@@ -473,16 +525,16 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
             Build::Detected | Build::Avx2 => {
                 has(std::is_x86_feature_detected!("avx2"));
                 // SAFETY: the CPU has AVX2, just checked.
-                return unsafe { integrate_avx2(model, settings, excitation, substeps, recorder) };
+                return unsafe { integrate_avx2(model, rule, settings, excitation, substeps, recorder) };
             }
             Build::Avx512 => {
                 has(std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx2"));
                 // SAFETY: the CPU has AVX-512F and AVX2, just checked.
-                return unsafe { integrate_avx512(model, settings, excitation, substeps, recorder) };
+                return unsafe { integrate_avx512(model, rule, settings, excitation, substeps, recorder) };
             }
         }
     }
-    step_either(model, settings, excitation, substeps, recorder)
+    step_either(model, rule, settings, excitation, substeps, recorder)
 }
 
 /// [`step_either`] compiled for AVX2.
@@ -490,12 +542,13 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
 #[target_feature(enable = "avx2")]
 fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
-    settings: &NewmarkSettings,
+    rule: &AlphaFamily,
+    settings: &DriverSettings,
     excitation: &E,
     substeps: usize,
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
-    step_either(model, settings, excitation, substeps, recorder)
+    step_either(model, rule, settings, excitation, substeps, recorder)
 }
 
 /// [`step_either`] compiled for AVX-512 (for `Avx8` only: one design's loop compiled so was
@@ -504,12 +557,13 @@ fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
 #[target_feature(enable = "avx512f,avx2")]
 fn integrate_avx512<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
-    settings: &NewmarkSettings,
+    rule: &AlphaFamily,
+    settings: &DriverSettings,
     excitation: &E,
     substeps: usize,
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
-    step_either(model, settings, excitation, substeps, recorder)
+    step_either(model, rule, settings, excitation, substeps, recorder)
 }
 
 /// [`step_through`] for a linear model or a nonlinear one: two loops, so that a linear one
@@ -517,15 +571,16 @@ fn integrate_avx512<T: Real, const N: usize, E: Excitation + ?Sized>(
 #[inline(always)]
 fn step_either<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
-    settings: &NewmarkSettings,
+    rule: &AlphaFamily,
+    settings: &DriverSettings,
     excitation: &E,
     substeps: usize,
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
     if model.is_linear() {
-        step_through::<T, N, E, true>(model, settings, excitation, substeps, recorder)
+        step_through::<T, N, E, true>(model, rule, settings, excitation, substeps, recorder)
     } else {
-        step_through::<T, N, E, false>(model, settings, excitation, substeps, recorder)
+        step_through::<T, N, E, false>(model, rule, settings, excitation, substeps, recorder)
     }
 }
 
@@ -533,14 +588,15 @@ fn step_either<T: Real, const N: usize, E: Excitation + ?Sized>(
 #[inline(always)]
 fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: bool>(
     model: &Packed<T, N>,
-    settings: &NewmarkSettings,
+    rule: &AlphaFamily,
+    settings: &DriverSettings,
     excitation: &E,
     substeps: usize,
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
     let h = excitation.interval_s() / substeps as f64;
     let zero = [T::splat(0.0); N];
-    let mut st = State { q0: zero, v0: zero, a0: zero, v1: zero, a1: zero };
+    let mut st = State { q0: zero, v0: zero, a0: zero, v1: zero, a1: zero, qe: zero, ve: zero, ae: zero };
     let mut failures: Vec<Option<IntegrationError>> = vec![None; T::LANES];
     let a_g0 = excitation.at_step(0, substeps);
     let singular = initial_accelerations(model, T::splat(a_g0), &mut st);
@@ -551,9 +607,10 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
     }
     let mut stopped = singular;
     recorder.commit(0.0, a_g0, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
-    let constants = Constants::new(h, settings);
+    let constants = Constants::new(h, rule);
     let mut stepper = Stepper::<T, N, LINEAR> {
         model,
+        rule,
         settings,
         cached: None,
         factors: Factors { lu: [zero; N], inverse_pivots: zero },
@@ -562,12 +619,13 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
         why: T::per_lane(None),
     };
     let mut run = Run { excitation, max_halvings: settings.max_halvings, stats: IntegrationStats::default(), failures };
+    let mut a_g0 = a_g0;
     for k in 1..=excitation.intervals() * substeps {
         if stopped.every() {
             break;
         }
         let a_g1 = excitation.at_step(k, substeps);
-        let span = Span { t0: (k - 1) as f64 * h, h, a_g1, depth: 0 };
+        let span = Span { t0: (k - 1) as f64 * h, h, a_g0, a_g1, depth: 0 };
         let failed = run.advance(&mut stepper, &mut st, span, !stopped);
         let t1 = k as f64 * h;
         let diverged = check_state(t1, &st, &mut run.failures, stopped | failed);
@@ -578,6 +636,7 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
         rest_stopped(stopped, &mut st);
         recorder.commit(t1, a_g1, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
         run.stats.steps += 1;
+        a_g0 = a_g1;
     }
     Ok(Outcome { stats: run.stats, failures: run.failures })
 }
@@ -646,12 +705,13 @@ struct Run<'e, E: ?Sized> {
     failures: Vec<Option<IntegrationError>>,
 }
 
-/// One step to take: from `t0` by `h` (s) to the excitation `a_g1` (m/s²) at its end, after
-/// `depth` halvings.
+/// One step to take: from `t0` by `h` (s) under the excitation `a_g0`, `a_g1` (m/s²) at its
+/// start and end, after `depth` halvings.
 #[derive(Debug, Clone, Copy)]
 struct Span {
     t0: f64,
     h: f64,
+    a_g0: f64,
     a_g1: f64,
     depth: u32,
 }
@@ -669,14 +729,15 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
     ) -> T::Mask {
         let h = span.h;
         if stepper.constants.step_s != h {
-            stepper.constants = Constants::new(h, stepper.settings);
+            stepper.constants = Constants::new(h, stepper.rule);
         }
         let c = stepper.constants;
         let mut q1 = [T::splat(0.0); N];
         for i in 0..N {
             q1[i] = st.q0[i] + c.h * st.v0[i] + c.half_h2 * st.a0[i];
         }
-        let (failed, iterations) = stepper.newton(&c, T::splat(span.a_g1), st, &mut q1, active);
+        let a_g = c.excitation(stepper.rule, span.a_g0, span.a_g1);
+        let (failed, iterations) = stepper.newton(&c, T::splat(a_g), st, &mut q1, active);
         let failed = failed & active;
         if !failed.some() {
             // As the transient driver counts: the solves of steps that converged.
@@ -719,7 +780,7 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
         if failed.some() {
             return failed;
         }
-        self.advance(stepper, st, Span { t0: span.t0 + h, h, a_g1: span.a_g1, depth }, active)
+        self.advance(stepper, st, Span { t0: span.t0 + h, h, a_g0: a_mid, a_g1: span.a_g1, depth }, active)
     }
 }
 

@@ -5,7 +5,7 @@ use super::analysis::{IntegrationStats, Recorder};
 use super::excitation::Excitation;
 use super::failure::IntegrationError;
 use super::newton::NewtonSettings;
-use super::rule::{constant_acceleration_predictor, newmark_kinematics, IntegrationRule, StepState};
+use super::rule::{constant_acceleration_predictor, newmark_kinematics, AlphaFamily, IntegrationRule, StepState};
 use super::transient::{self, DriverSettings};
 use crate::model::{Model, TangentWeights};
 
@@ -32,6 +32,12 @@ impl NewmarkSettings {
     /// The driver part of these settings.
     pub fn driver(&self) -> DriverSettings {
         DriverSettings { newton: self.newton, max_halvings: self.max_halvings }
+    }
+
+    /// The rule as a member of the Newmark family (αm = αf = 0: the residual at the step's end),
+    /// as the fixed-size path ([`super::lockstep`]) takes it.
+    pub fn rule(&self) -> AlphaFamily {
+        AlphaFamily { name: "newmark", beta: self.beta, gamma: self.gamma, alpha_m: 0.0, alpha_f: 0.0 }
     }
 }
 
