@@ -3,17 +3,10 @@
 
 mod common;
 
+use common::cli::seismic;
+
 use std::path::Path;
 use std::process::Command;
-
-fn seismic(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_seismic")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 #[test]
 fn run_writes_summary_and_histories() {

@@ -3,6 +3,9 @@
 //! Dop853 (ode_solvers) on the hand-written equations of motion, exact equivalences, closed-form
 //! frequencies and spectral radii.
 
+mod common;
+
+use common::cli::seismic;
 use nalgebra::{DMatrix, DVector};
 use ode_solvers::{Dop853, OutputType, System};
 use seismic::model::{
@@ -368,15 +371,6 @@ fn the_alpha_rules_at_zero_dissipation_are_newmark_and_converge_at_second_order(
     for rule in [hht(-0.05), generalized_alpha(0.9)] {
         assert_second_order(rule.name(), &model, &rule, &g, &exact);
     }
-}
-
-fn seismic(args: &[&str]) -> (i32, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_seismic")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
 }
 
 fn j1_of(summary: &std::path::Path) -> f64 {

@@ -6,20 +6,12 @@
 
 mod common;
 
+use common::cli::seismic;
+
 use std::path::Path;
-use std::process::Command;
 
 use nalgebra::{Complex, DMatrix, DVector};
 use seismic::scenario::Scenario;
-
-fn seismic(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_seismic")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()

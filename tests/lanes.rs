@@ -188,8 +188,7 @@ fn hht_and_generalised_alpha_take_the_fixed_size_path_and_agree_with_the_general
             let driver = a.newmark.driver();
             let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
             let mut rec = ResponseRecorder::new(Layout::of(model, 2), 4, None);
-            let outcome =
-                seismic::solver::lockstep::integrate(&packed, &rule, &driver, &ground, n, &mut rec).unwrap();
+            let outcome = seismic::solver::lockstep::integrate(&packed, &rule, &driver, &ground, n, &mut rec).unwrap();
             assert!(outcome.failures[0].is_none(), "{:?}", outcome.failures);
             let fixed = rec.finish().0;
             let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);

@@ -4,20 +4,13 @@
 
 mod common;
 
+use common::cli::seismic;
+
 use std::path::Path;
 use std::process::Command;
 
 use seismic::record::{GroundMotion, G_TO_M_S2};
 use seismic::scenario::Scenario;
-
-fn seismic(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_seismic")).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 const ABSORBER: &str = "[[absorbers]]\nkind = \"pendulum\"\nfloor = 2\nmode = 1\nmass_ratio = 0.12\n";
 

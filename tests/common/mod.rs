@@ -12,6 +12,8 @@ macro_rules! paper_absorbers {
     };
 }
 
+pub mod cli;
+
 use nalgebra::{DMatrix, DVector, Matrix4, SVector, Vector4};
 use ode_solvers::{Dop853, OutputType, System};
 
