@@ -6,7 +6,6 @@ mod common;
 use common::cli::seismic;
 
 use std::path::Path;
-use std::process::Command;
 
 #[test]
 fn run_writes_summary_and_histories() {

@@ -7,7 +7,6 @@ mod common;
 use common::cli::seismic;
 
 use std::path::Path;
-use std::process::Command;
 
 use seismic::record::{GroundMotion, G_TO_M_S2};
 use seismic::scenario::Scenario;
