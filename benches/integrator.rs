@@ -32,10 +32,12 @@ fn benches(c: &mut Criterion) {
         let n = app::substeps(&model, ground.dt_s(), None);
         let steps = ground.step_count(n) as u64;
         group.throughput(Throughput::Elements(steps));
+        // The general driver commits each step to the model it is given: its own copy.
+        let mut own = model.clone();
         group.bench_function(format!("{label}/general"), |b| {
             b.iter(|| {
-                let mut rec = ResponseRecorder::new(Layout::of(&model, 2), model.dof_count(), None);
-                Newmark::new(NewmarkSettings::default()).integrate(&model, &ground, n, &mut rec).unwrap()
+                let mut rec = ResponseRecorder::new(Layout::of(&own, 2), own.dof_count(), None);
+                Newmark::new(NewmarkSettings::default()).integrate(&mut own, &ground, n, &mut rec).unwrap()
             })
         });
         group.bench_function(format!("{label}/single"), |b| {
@@ -68,11 +70,12 @@ fn benches(c: &mut Criterion) {
     let mut analysis = s.analysis.clone();
     (analysis.integrator, analysis.alpha) = (IntegratorName::Hht, -0.1);
     group.throughput(Throughput::Elements(ground.step_count(n) as u64));
+    let mut own = model.clone();
     group.bench_function("hht/general", |b| {
         b.iter(|| {
-            let mut rec = ResponseRecorder::new(Layout::of(&model, 2), model.dof_count(), None);
+            let mut rec = ResponseRecorder::new(Layout::of(&own, 2), own.dof_count(), None);
             let driver = NewmarkSettings::default().driver();
-            transient::integrate(&model, &hht(-0.1), &driver, &ground, n, &mut rec).unwrap()
+            transient::integrate(&mut own, &hht(-0.1), &driver, &ground, n, &mut rec).unwrap()
         })
     });
     group.bench_function("hht/single", |b| {

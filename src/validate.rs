@@ -235,7 +235,7 @@ fn convergence(s: &Scenario) -> Result<Vec<f64>> {
         .par_iter()
         .map(|&k| {
             let mut rec = X2::default();
-            crate::solver::Newmark::new(a.newmark).integrate(&model, &ground, k, &mut rec)?;
+            crate::solver::Newmark::new(a.newmark).integrate(&mut model.clone(), &ground, k, &mut rec)?;
             Ok(rec.0.iter().step_by(k).zip(&reference.0).map(|(x, r)| (x - r).abs()).fold(0.0, f64::max))
         })
         .collect()

@@ -106,7 +106,7 @@ fn library(
     let settings = NewmarkSettings::default();
     let driver = DriverSettings { newton: settings.newton, max_halvings: settings.max_halvings };
     let mut keep = Keep(substeps, 0, Vec::new());
-    transient::integrate(model, rule, &driver, g, substeps, &mut keep).unwrap();
+    transient::integrate(&mut model.clone(), rule, &driver, g, substeps, &mut keep).unwrap();
     keep.2
 }
 
@@ -157,7 +157,7 @@ fn the_inerter_matches_its_hand_written_equations() {
         let model = Structure::new(&b, vec![Absorber::new(device)], Equations::Nonlinear, G).unwrap();
         // q = [x1, x2, xd]: m_j (ẍ_j + a_g) + storey forces − (spring on floor 2) − (inerter on floor i) = 0,
         // m (ẍd + a_g) + b (ẍd − ẍi) + k (xd − x2) + c (ẋd − ẋ2) = 0.
-        let masses = b.masses_kg().to_vec();
+        let masses = b.mass().lumped().unwrap().to_vec();
         let acc = |q: &[f64], v: &[f64], a_g: f64| {
             let f = building_forces(&b, q, v);
             let spring = k * (q[2] - q[1]) + c * (v[2] - v[1]);
@@ -247,7 +247,7 @@ fn the_liquid_column_matches_its_hand_written_equations() {
 /// ρAL ü + ½ ρA ξ |u̇| u̇ + 2ρAg u = −ρAB (ẍ2 + a_g).
 fn column_reference(b: &Building, c: &LiquidColumn, g: &GroundMotion) -> Vec<Vec<f64>> {
     let (rho_a, l, bh, xi) = (c.density_kg_m3 * c.area_m2, c.length_m, c.horizontal_length_m, c.head_loss);
-    let masses = b.masses_kg().to_vec();
+    let masses = b.mass().lumped().unwrap().to_vec();
     let acc = |q: &[f64], v: &[f64], a_g: f64| {
         let f = building_forces(b, q, v);
         let mass = DMatrix::from_row_slice(
@@ -601,7 +601,7 @@ fn the_frequency_response_of_the_new_devices_matches_hand_written_matrices() {
             mat[(2, 1)] -= v;
             mat[(2, 2)] += v;
         }
-        let influence = [b.masses_kg()[0], b.masses_kg()[1], m];
+        let influence = [b.mass().lumped().unwrap()[0], b.mass().lumped().unwrap()[1], m];
         let worst = hz
             .iter()
             .map(|&f| (frf.amplitude_ratio(f) / hand_frf(&mm, &cc, &kk, &influence, 1, f) - 1.0).abs())
@@ -622,7 +622,7 @@ fn the_frequency_response_of_the_new_devices_matches_hand_written_matrices() {
     mm[(2, 2)] = rho_a * l;
     cc[(2, 2)] = c_eq;
     kk[(2, 2)] = 2.0 * rho_a * G;
-    let influence = [b.masses_kg()[0], b.masses_kg()[1] + rho_a * l, rho_a * bh];
+    let influence = [b.mass().lumped().unwrap()[0], b.mass().lumped().unwrap()[1] + rho_a * l, rho_a * bh];
     let worst = hz
         .iter()
         .map(|&f| (frf.amplitude_ratio(f) / hand_frf(&mm, &cc, &kk, &influence, 1, f) - 1.0).abs())

@@ -65,7 +65,7 @@ fn newmark_is_second_order_on_the_linear_model() {
     let mut errors = Vec::new();
     for n in [2, 4, 8, 16] {
         let mut rec = X2::default();
-        Newmark::new(NewmarkSettings::default()).integrate(&model, &ground, n, &mut rec).unwrap();
+        Newmark::new(NewmarkSettings::default()).integrate(&mut model.clone(), &ground, n, &mut rec).unwrap();
         let exact = common::exact_linear(&common::linear_tmd_system(&ab), ground.samples_m_s2(), ground.dt_s(), n);
         errors.push(rec.0.iter().zip(&exact).map(|(x, e)| (x - e[1]).abs()).fold(0.0, f64::max));
     }
@@ -85,7 +85,7 @@ fn newmark_is_second_order_on_the_nonlinear_model() {
     let mut errors = Vec::new();
     for n in [2, 4, 8, 16] {
         let mut rec = X2::default();
-        Newmark::new(NewmarkSettings::default()).integrate(&model, &ground, n, &mut rec).unwrap();
+        Newmark::new(NewmarkSettings::default()).integrate(&mut model.clone(), &ground, n, &mut rec).unwrap();
         let at_samples = rec.0.iter().step_by(n);
         errors.push(at_samples.zip(&reference).map(|(x, r)| (x - r).abs()).fold(0.0, f64::max));
     }
@@ -173,7 +173,7 @@ fn energy_balance_detects_a_wrong_model() {
     let nonlinear = paper_structure(&s, Equations::Nonlinear);
     let ground = app::load_records(&s).unwrap().remove(0);
     let mut energy = seismic::metrics::EnergyRecorder::new(&nonlinear);
-    Newmark::new(NewmarkSettings::default()).integrate(&linear, &ground, 7, &mut energy).unwrap();
+    Newmark::new(NewmarkSettings::default()).integrate(&mut linear.clone(), &ground, 7, &mut energy).unwrap();
     assert!(energy.balance_error() > 1e-2, "{}", energy.balance_error());
 }
 
@@ -244,7 +244,7 @@ fn an_unstable_step_is_an_error_not_a_number() {
         GroundMotion::new("steps", 0.1, (0..400).map(|i| if i % 7 == 0 { 1.0 } else { 0.0 }).collect()).unwrap();
     let settings = NewmarkSettings { beta: 0.01, ..NewmarkSettings::default() };
     let mut rec = ResponseRecorder::new(Layout::of(&model, 2), 2, None);
-    let err = Newmark::new(settings).integrate(&model, &ground, 1, &mut rec).unwrap_err();
+    let err = Newmark::new(settings).integrate(&mut model.clone(), &ground, 1, &mut rec).unwrap_err();
     println!("{err}");
     assert!(matches!(err, IntegrationError::Diverged { .. }), "{err:?}");
 }
@@ -302,4 +302,85 @@ fn a_failed_step_is_retried_with_sub_steps_and_the_run_completes() {
     assert!(retried.stats.retried_steps > 0);
     assert_eq!(reference.stats.retried_steps, 0);
     assert!((retried.performance.j1 / reference.performance.j1 - 1.0).abs() < 1e-3);
+}
+
+/// A model that records every state committed to it, and otherwise is `inner`.
+struct Committing {
+    inner: Structure,
+    committed: Vec<Vec<f64>>,
+}
+
+impl Model for Committing {
+    fn dof_count(&self) -> usize {
+        self.inner.dof_count()
+    }
+    fn commit(&mut self, s: StateRef) {
+        self.committed.push(s.q.to_vec());
+    }
+    fn residual(&self, s: StateRef, a_g: f64, r: &mut [f64]) {
+        self.inner.residual(s, a_g, r)
+    }
+    fn tangent(&self, s: StateRef, a_g: f64, w: TangentWeights, k: &mut DMatrix<f64>) {
+        self.inner.tangent(s, a_g, w, k)
+    }
+    fn influence(&self, q: &[f64], b: &mut [f64]) {
+        self.inner.influence(q, b)
+    }
+    fn kinetic_energy(&self, q: &[f64], v: &[f64]) -> f64 {
+        self.inner.kinetic_energy(q, v)
+    }
+    fn potential_energy(&self, q: &[f64]) -> f64 {
+        self.inner.potential_energy(q)
+    }
+    fn dissipation_power(&self, q: &[f64], v: &[f64]) -> f64 {
+        self.inner.dissipation_power(q, v)
+    }
+}
+
+/// The displacements of every committed step a recorder sees (after the initial state).
+#[derive(Default)]
+struct Steps(Vec<Vec<f64>>);
+
+impl Recorder for Steps {
+    fn commit(&mut self, t_s: f64, _a_g: f64, s: StateRef) {
+        if t_s > 0.0 {
+            self.0.push(s.q.to_vec());
+        }
+    }
+}
+
+#[test]
+fn the_driver_commits_every_converged_step_to_the_model() {
+    // Each converged step, and each converged half of a halved one, is committed to the model
+    // with the state it converged to: a run of n steps without halvings commits n states, the
+    // recorder's; with halvings, two per halved step (the half steps' ends).
+    let s = scenario("kobe");
+    let ground = sine_pulse();
+    let n = 4;
+    let steps = ground.step_count(n);
+    let mut model = Committing { inner: paper_structure(&s, Equations::Nonlinear), committed: Vec::new() };
+    let mut seen = Steps::default();
+    let stats = Newmark::new(NewmarkSettings::default()).integrate(&mut model, &ground, n, &mut seen).unwrap();
+    assert_eq!(stats.retried_steps, 0);
+    assert_eq!(model.committed.len(), steps);
+    assert_eq!(model.committed, seen.0);
+    // One iteration against a 1e-12 tolerance under three times Kobe: some full steps cannot
+    // converge, their halves can (as in the test above).
+    let mut settings = NewmarkSettings::default();
+    settings.newton.max_iterations = 1;
+    settings.newton.tolerance = 1e-12;
+    let kobe = app::load_records(&s).unwrap().remove(0).scaled(3.0);
+    let mut model = Committing { inner: paper_structure(&s, Equations::Nonlinear), committed: Vec::new() };
+    let n = app::substeps(&model.inner, kobe.dt_s(), None);
+    let mut seen = Steps::default();
+    let stats = Newmark::new(settings).integrate(&mut model, &kobe, n, &mut seen).unwrap();
+    let steps = kobe.step_count(n);
+    assert!(stats.retried_steps > 0, "{stats:?}");
+    assert!(model.committed.len() > steps, "{} commits for {steps} steps", model.committed.len());
+    // The recorder's states are among the committed ones, in order (a halved step commits its
+    // halves; the second half's end is the step's).
+    let mut rest = model.committed.iter();
+    for q in &seen.0 {
+        assert!(rest.any(|c| c == q), "a recorded state was never committed");
+    }
 }

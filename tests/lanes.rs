@@ -160,7 +160,7 @@ fn the_fixed_size_path_agrees_with_the_general_driver() {
         let n = app::substeps(model, ground.dt_s(), None);
         let fixed = alone(model, &ground, n, &a).unwrap();
         let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
-        Newmark::new(a.newmark).integrate(model, &ground, n, &mut rec).unwrap();
+        Newmark::new(a.newmark).integrate(&mut model.clone(), &ground, n, &mut rec).unwrap();
         let general = rec.finish().0;
         for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
             assert!((x / y - 1.0).abs() < 1e-9, "{equations:?}: {x} against {y}");
@@ -193,7 +193,8 @@ fn hht_and_generalised_alpha_take_the_fixed_size_path_and_agree_with_the_general
             let fixed = rec.finish().0;
             let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
             let general_stats =
-                seismic::solver::transient::integrate(model, &rule, &driver, &ground, n, &mut rec).unwrap();
+                seismic::solver::transient::integrate(&mut model.clone(), &rule, &driver, &ground, n, &mut rec)
+                    .unwrap();
             let general = rec.finish().0;
             for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
                 assert!((x / y - 1.0).abs() < 1e-9, "{equations:?} {}: {x} against {y}", rule.name);
@@ -314,7 +315,7 @@ fn condensed_and_whole_tangents_agree_with_the_general_driver() {
             _ => fixed_path::<5>(model, &ground, n, settings),
         };
         let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
-        let general_stats = Newmark::new(*settings).integrate(model, &ground, n, &mut rec).unwrap();
+        let general_stats = Newmark::new(*settings).integrate(&mut model.clone(), &ground, n, &mut rec).unwrap();
         let general = rec.finish().0;
         for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
             assert!((x / y - 1.0).abs() < 1e-9, "{} DOFs: {x} against {y}", model.dof_count());
@@ -405,7 +406,7 @@ fn newton_iterations_count_the_converged_solves_on_both_paths() {
     assert!(outcome.failures[0].is_none());
     let fixed = (outcome.stats, counting.halvings.into_inner());
     let counting = Counting { ground: &shifted, halvings: Default::default() };
-    let general = Newmark::new(settings).integrate(model, &counting, n, &mut rec).unwrap();
+    let general = Newmark::new(settings).integrate(&mut model.clone(), &counting, n, &mut rec).unwrap();
     for (stats, halvings) in [fixed, (general, counting.halvings.into_inner())] {
         println!("{stats:?}, {halvings} halvings");
         assert!(stats.retried_steps > 0);

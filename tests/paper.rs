@@ -28,11 +28,11 @@ fn storey_stiffness_and_frequencies_match_model_md() {
 fn equivalent_masses_match_paper_section_4_1() {
     let b = paper_building();
     let modes = b.modes();
-    assert_eq!(printed(modes.equivalent_mass(b.masses_kg(), 1, 2).unwrap(), 2), 4.17);
-    assert_eq!(printed(modes.equivalent_mass(b.masses_kg(), 2, 2).unwrap(), 2), 10.80);
+    assert_eq!(printed(modes.equivalent_mass(b.mass(), 1, 2).unwrap(), 2), 4.17);
+    assert_eq!(printed(modes.equivalent_mass(b.mass(), 2, 2).unwrap(), 2), 10.80);
     // §4.1: m_d1 = 0.5 kg and m_d2 = 0.56 kg for μ1 = 0.12, μ2 = 0.052.
-    assert_eq!(printed(0.12 * modes.equivalent_mass(b.masses_kg(), 1, 2).unwrap(), 1), 0.5);
-    assert_eq!(printed(0.052 * modes.equivalent_mass(b.masses_kg(), 2, 2).unwrap(), 2), 0.56);
+    assert_eq!(printed(0.12 * modes.equivalent_mass(b.mass(), 1, 2).unwrap(), 1), 0.5);
+    assert_eq!(printed(0.052 * modes.equivalent_mass(b.mass(), 2, 2).unwrap(), 2), 0.56);
 }
 
 #[test]
@@ -59,7 +59,7 @@ fn fixed_points_column_of_table_3() {
     assert_eq!(printed(t1.damping_ratio, 3), 0.200);
     assert_eq!(printed(t2.frequency_ratio, 3), 0.951);
     assert_eq!(printed(t2.damping_ratio, 3), 0.136);
-    let meq = |mode| b.modes().equivalent_mass(b.masses_kg(), mode, 2).unwrap();
+    let meq = |mode| b.modes().equivalent_mass(b.mass(), mode, 2).unwrap();
     let pendulum = physical_absorber("pendulum", 2, 0.12 * meq(1), w[0], t1, 9.81).unwrap();
     let (length_m, damping_nms) = (pendulum.parameter("length_m").unwrap(), pendulum.parameter("damping_nms").unwrap());
     assert_eq!(printed(length_m, 3), 0.059);

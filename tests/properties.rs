@@ -17,7 +17,7 @@ fn building(damped: bool) -> Building {
 /// A pendulum tuned near mode 1 and a spring-mass near mode 2, from ratios.
 fn absorbers(b: &Building, mu: (f64, f64), f: (f64, f64), zeta: (f64, f64)) -> Vec<Absorber> {
     let modes = b.modes();
-    let meq = |m| modes.equivalent_mass(b.masses_kg(), m, 2).unwrap();
+    let meq = |m| modes.equivalent_mass(b.mass(), m, 2).unwrap();
     let t1 = seismic::design::Tuning { frequency_ratio: f.0, damping_ratio: zeta.0 };
     let t2 = seismic::design::Tuning { frequency_ratio: f.1, damping_ratio: zeta.1 };
     vec![
@@ -28,7 +28,7 @@ fn absorbers(b: &Building, mu: (f64, f64), f: (f64, f64), zeta: (f64, f64)) -> V
 
 fn peaks(model: &Structure, g: &GroundMotion, substeps: usize) -> Peaks {
     let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
-    Newmark::new(NewmarkSettings::default()).integrate(model, g, substeps, &mut rec).unwrap();
+    Newmark::new(NewmarkSettings::default()).integrate(&mut model.clone(), g, substeps, &mut rec).unwrap();
     rec.finish().0
 }
 
@@ -97,7 +97,7 @@ proptest! {
         let pendulum = if nonlinear { Equations::Nonlinear } else { Equations::Linear };
         let model = Structure::new(&b, absorbers(&b, mu, f, z), pendulum, 9.81).unwrap();
         let mut energy = EnergyRecorder::new(&model);
-        Newmark::new(NewmarkSettings::default()).integrate(&model, &record(acc), 20, &mut energy).unwrap();
+        Newmark::new(NewmarkSettings::default()).integrate(&mut model.clone(), &record(acc), 20, &mut energy).unwrap();
         prop_assert!(energy.balance_error() < 1e-3, "{}", energy.balance_error());
     }
 
@@ -127,7 +127,7 @@ proptest! {
             }
         }
         let mut rec = Energies(&model, Vec::new());
-        Newmark::new(NewmarkSettings::default()).integrate(&model, &record(samples), 10, &mut rec).unwrap();
+        Newmark::new(NewmarkSettings::default()).integrate(&mut model.clone(), &record(samples), 10, &mut rec).unwrap();
         // The record ramps from its last pulse sample to zero over one interval: quiet from sample `pulse` on.
         let after = &rec.1[pulse * 10..];
         let e0 = after[0];

@@ -76,7 +76,7 @@ pub fn is_paper_case(scenario: &Scenario) -> bool {
             a.device.kind() == kind && a.floor == 2 && a.mode == Some(mode) && a.mass == MassSpec::Ratio(mu)
         })
     };
-    close(b.masses_kg(), paper.masses_kg())
+    b.mass().lumped().zip(paper.mass().lumped()).is_some_and(|(m, p)| close(m, p))
         && close(b.storey_stiffness_n_per_m(), paper.storey_stiffness_n_per_m())
         && close(b.damping_ratios(), paper.damping_ratios())
         && scenario.absorbers.len() == 2

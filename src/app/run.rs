@@ -204,7 +204,7 @@ fn run_inner(
         .collect::<Result<Vec<_>>>()?;
     let modes = scenario.building.modes();
     let equivalent_masses_kg = (1..=scenario.building.storey_count())
-        .map(|m| modes.equivalent_mass(scenario.building.masses_kg(), m, a.response_floor).unwrap_or(f64::INFINITY))
+        .map(|m| modes.equivalent_mass(scenario.building.mass(), m, a.response_floor).unwrap_or(f64::INFINITY))
         .collect();
     Ok(RunReport {
         scenario: scenario.name.clone(),

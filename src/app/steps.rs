@@ -90,10 +90,11 @@ pub fn simulate(
             let fixed = Alone { model, ground, substeps, rule: &rule, settings: &driver, recorder: &mut *recorder };
             match with_dofs(model.dof_count(), fixed).flatten() {
                 Some(outcome) => outcome?,
+                // The general driver commits each step to the model: a copy of it, this run's own.
                 None if integrator == IntegratorName::Newmark => {
-                    Newmark::new(a.newmark).integrate(model, ground, substeps, recorder)?
+                    Newmark::new(a.newmark).integrate(&mut model.clone(), ground, substeps, recorder)?
                 }
-                None => transient::integrate(model, &rule, &driver, ground, substeps, recorder)?,
+                None => transient::integrate(&mut model.clone(), &rule, &driver, ground, substeps, recorder)?,
             }
         }
         (_, None) => unreachable!("every other integrator is of the Newmark family"),

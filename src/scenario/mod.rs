@@ -132,7 +132,7 @@ impl Scenario {
             .into_iter()
             .enumerate()
             .map(|(i, a)| {
-                absorber(i + 1, a, floors, building.masses_kg().iter().sum())
+                absorber(i + 1, a, floors, building.mass().total_kg())
                     .map_err(|m| fail(format!("[[absorbers]] #{}: {m}", i + 1)))
             })
             .collect::<Result<Vec<_>>>()?;

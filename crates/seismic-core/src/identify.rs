@@ -226,7 +226,7 @@ impl Model<'_> {
     /// The bare building with these modal damping ratios.
     fn building(&self) -> Result<Building> {
         let b = self.subject.building;
-        Building::new(b.masses_kg().to_vec(), b.storey_stiffness_n_per_m().to_vec(), self.damping.clone())
+        b.with_damping_ratios(self.damping.clone())
     }
 
     /// The designed absorbers of these parameters on `building`.

@@ -143,7 +143,7 @@ impl<'a> Designer<'a> {
                         )))
                     }
                 };
-                let m_eq = modes.equivalent_mass(building.masses_kg(), mode, spec.floor).map_err(context)?;
+                let m_eq = modes.equivalent_mass(building.mass(), mode, spec.floor).map_err(context)?;
                 let mass_kg = match spec.mass {
                     MassSpec::Ratio(mu) => mu * m_eq,
                     MassSpec::Kilograms(m) => m,

@@ -1,7 +1,9 @@
-//! The shear building: lumped floor masses, storey springs, classical modal damping.
+//! The shear building: its floors' mass (lumped, or any symmetric positive-definite matrix),
+//! storey springs, classical modal damping.
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
+use super::mass::FloorMass;
 use crate::error::{Error, Result};
 
 /// Storey stiffness (N/m) of `count` identical columns fixed at both ends (paper Eqs. 1-2):
@@ -13,7 +15,7 @@ pub fn column_storey_stiffness(count: u32, modulus_pa: f64, inertia_m4: f64, len
 /// A shear building of N storeys, numbered from the ground up (floor 1 is the lowest).
 #[derive(Debug, Clone)]
 pub struct Building {
-    masses_kg: Vec<f64>,
+    mass: FloorMass,
     storey_stiffness_n_per_m: Vec<f64>,
     damping_ratios: Vec<f64>,
 }
@@ -47,17 +49,58 @@ impl Building {
             k > 0.0 && k <= MAX_STOREY_STIFFNESS_N_PER_M
         })?;
         check_all(&damping_ratios, "damping ratio", "", |z| (0.0..1.0).contains(&z))?;
-        Ok(Self { masses_kg, storey_stiffness_n_per_m, damping_ratios })
+        Ok(Self { mass: FloorMass::Lumped(masses_kg), storey_stiffness_n_per_m, damping_ratios })
+    }
+
+    /// A building whose floors' mass is the symmetric positive-definite matrix `mass_kg`
+    /// (floors × floors, kg), with storey stiffnesses (N/m) and modal damping ratios (-), one of
+    /// each per storey; every value is checked.
+    pub fn with_mass_matrix(
+        mass_kg: DMatrix<f64>,
+        storey_stiffness_n_per_m: Vec<f64>,
+        damping_ratios: Vec<f64>,
+    ) -> Result<Self> {
+        let n = mass_kg.nrows();
+        if mass_kg.ncols() != n {
+            return Err(Error::Model(format!("the mass matrix is {n} × {}: it must be square", mass_kg.ncols())));
+        }
+        let mut b = Self::new(mass_kg.diagonal().iter().copied().collect(), storey_stiffness_n_per_m, damping_ratios)?;
+        let scale = mass_kg.amax();
+        if let Some((i, j)) = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).find(|&(i, j)| {
+            let (a, b) = (mass_kg[(i, j)], mass_kg[(j, i)]);
+            !(a.is_finite() && (a - b).abs() <= 1e-12 * scale)
+        }) {
+            return Err(Error::Model(format!(
+                "mass matrix entry ({}, {}) = {} kg is not finite or not equal to entry ({}, {}): it must be symmetric",
+                i + 1,
+                j + 1,
+                crate::numbers::show(mass_kg[(i, j)]),
+                j + 1,
+                i + 1
+            )));
+        }
+        if mass_kg.clone().cholesky().is_none() {
+            return Err(Error::Model("the mass matrix is not positive definite".into()));
+        }
+        b.mass = FloorMass::Matrix(mass_kg);
+        Ok(b)
+    }
+
+    /// The same building with modal damping ratios `damping_ratios` (-), one per mode.
+    pub fn with_damping_ratios(&self, damping_ratios: Vec<f64>) -> Result<Self> {
+        check_lengths("damping ratios", damping_ratios.len(), self.storey_count())?;
+        check_all(&damping_ratios, "damping ratio", "", |z| (0.0..1.0).contains(&z))?;
+        Ok(Self { damping_ratios, ..self.clone() })
     }
 
     /// Number of storeys (floors above the ground).
     pub fn storey_count(&self) -> usize {
-        self.masses_kg.len()
+        self.mass.len()
     }
 
-    /// Floor masses in kg, from floor 1 up.
-    pub fn masses_kg(&self) -> &[f64] {
-        &self.masses_kg
+    /// The floors' mass, kg.
+    pub fn mass(&self) -> &FloorMass {
+        &self.mass
     }
 
     /// Storey stiffnesses in N/m, from the ground storey up.
@@ -70,9 +113,9 @@ impl Building {
         &self.damping_ratios
     }
 
-    /// Diagonal mass matrix (kg).
+    /// The mass matrix (kg).
     pub fn mass_matrix(&self) -> DMatrix<f64> {
-        DMatrix::from_diagonal(&DVector::from_column_slice(&self.masses_kg))
+        self.mass.matrix()
     }
 
     /// Tridiagonal storey stiffness matrix `K_s` (N/m).
@@ -90,26 +133,36 @@ impl Building {
         m
     }
 
-    /// Modal analysis of the bare building: `K φ = ω² M φ`.
+    /// Modal analysis of the bare building: `K φ = ω² M φ`, solved as the symmetric problem
+    /// `L⁻¹ K L⁻ᵀ y = ω² y` with `M = L Lᵀ` (`L = diag(√m)` for lumped masses), `φ = L⁻ᵀ y`.
     pub fn modes(&self) -> Modes {
-        let inv_sqrt_m: Vec<f64> = self.masses_kg.iter().map(|m| 1.0 / m.sqrt()).collect();
         let k = self.stiffness_matrix();
         let n = self.storey_count();
-        let a = DMatrix::from_fn(n, n, |i, j| inv_sqrt_m[i] * k[(i, j)] * inv_sqrt_m[j]);
+        let (a, back) = match &self.mass {
+            FloorMass::Lumped(m) => {
+                let inv_sqrt_m: Vec<f64> = m.iter().map(|m| 1.0 / m.sqrt()).collect();
+                let a = DMatrix::from_fn(n, n, |i, j| inv_sqrt_m[i] * k[(i, j)] * inv_sqrt_m[j]);
+                (a, BackToFloors::Scale(inv_sqrt_m))
+            }
+            FloorMass::Matrix(m) => {
+                // Positive definite: checked when the building was made.
+                let l = m.clone().cholesky().map(|c| c.l()).unwrap_or_else(|| DMatrix::identity(n, n));
+                let l_inv = l.try_inverse().unwrap_or_else(|| DMatrix::identity(n, n));
+                let a = &l_inv * &k * l_inv.transpose();
+                (0.5 * (&a + a.transpose()), BackToFloors::Matrix(l_inv.transpose()))
+            }
+        };
         let eig = SymmetricEigen::new(a);
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         let omega_rad_s = order.iter().map(|&i| eig.eigenvalues[i].max(0.0).sqrt()).collect();
-        let shapes = DMatrix::from_fn(n, n, |row, col| {
-            let v = eig.eigenvectors[(row, order[col])] * inv_sqrt_m[row];
+        let mut shapes = DMatrix::zeros(n, n);
+        for (col, &i) in order.iter().enumerate() {
+            let phi = back.apply(&eig.eigenvectors.column(i).into_owned());
             // Sign convention: the top floor moves positively.
-            let top = eig.eigenvectors[(n - 1, order[col])];
-            if top < 0.0 {
-                -v
-            } else {
-                v
-            }
-        });
+            let sign = if eig.eigenvectors[(n - 1, i)] < 0.0 { -1.0 } else { 1.0 };
+            shapes.set_column(col, &(phi * sign));
+        }
         Modes { omega_rad_s, shapes }
     }
 
@@ -135,7 +188,7 @@ impl Modes {
 
     /// Equivalent mass (kg) of mode `mode` (1-based) at floor `floor` (1-based), paper Eq. 7:
     /// `φᵀ M φ` with the shape scaled to 1 at that floor. Fails where the floor is a node.
-    pub fn equivalent_mass(&self, masses_kg: &[f64], mode: usize, floor: usize) -> Result<f64> {
+    pub fn equivalent_mass(&self, mass: &FloorMass, mode: usize, floor: usize) -> Result<f64> {
         let shape = self.shapes.column(mode - 1);
         let at_floor = shape[floor - 1];
         let peak = shape.amax();
@@ -144,7 +197,30 @@ impl Modes {
                 "mode {mode} has a node at floor {floor}: no absorber there can act on it"
             )));
         }
-        Ok(shape.iter().zip(masses_kg).map(|(p, m)| m * (p / at_floor).powi(2)).sum())
+        Ok(match mass {
+            FloorMass::Lumped(masses_kg) => shape.iter().zip(masses_kg).map(|(p, m)| m * (p / at_floor).powi(2)).sum(),
+            FloorMass::Matrix(m) => {
+                let scaled = shape / at_floor;
+                scaled.dot(&(m * &scaled))
+            }
+        })
+    }
+}
+
+/// `L⁻ᵀ` of the modal analysis: a shape of the symmetric problem back to floor displacements.
+enum BackToFloors {
+    /// `1/√m` per floor (lumped masses).
+    Scale(Vec<f64>),
+    /// `L⁻ᵀ` of the Cholesky factor `M = L Lᵀ`.
+    Matrix(DMatrix<f64>),
+}
+
+impl BackToFloors {
+    fn apply(&self, y: &DVector<f64>) -> DVector<f64> {
+        match self {
+            Self::Scale(s) => DVector::from_fn(y.len(), |row, _| y[row] * s[row]),
+            Self::Matrix(m) => m * y,
+        }
     }
 }
 

@@ -4,7 +4,9 @@
 mod building;
 pub mod device;
 pub mod devices;
+mod floors;
 mod linear;
+mod mass;
 pub mod packed;
 pub mod spec;
 mod structure;
@@ -18,6 +20,7 @@ pub use devices::pendulum::{Pendulum, MAX_PENDULUM_LENGTH_M};
 pub use devices::spring_mass::SpringMass;
 pub use devices::{Absorber, AnySpec};
 pub use linear::LinearSystem;
+pub use mass::FloorMass;
 pub use packed::{Packed, MAX_PACKED_DOFS};
 pub use spec::{DeviceSpec, TuningTarget};
 pub use structure::Structure;

@@ -6,6 +6,7 @@
 
 use super::device::{Attachment, Device, COEFFICIENTS};
 use super::devices::AnyDevice;
+use super::floors::{Floors, Mass};
 use super::structure::Structure;
 use super::system::{Model, StateRef, TangentWeights};
 use crate::lanes::Real;
@@ -57,9 +58,11 @@ fn same_layout(a: &Structure, b: &Structure) -> bool {
 
 impl<T: Real, const N: usize> Packed<T, N> {
     /// Packs `designs`, one per lane (at most `T::LANES`; lanes beyond them repeat the first).
-    /// None unless every design has `N` DOFs and the layout of the first.
+    /// None unless every design has `N` DOFs and the layout of the first, and lumped floor
+    /// masses (the fast case; a full mass matrix takes the general model).
     pub fn new(designs: &[&Structure]) -> Option<Self> {
         let first = *designs.first()?;
+        let lumped: Vec<&[f64]> = designs.iter().map(|d| d.floor_mass().lumped()).collect::<Option<_>>()?;
         if designs.len() > T::LANES
             || first.dof_count() != N
             || !designs.iter().all(|d| d.dof_count() == N && same_layout(first, d))
@@ -71,7 +74,7 @@ impl<T: Real, const N: usize> Packed<T, N> {
         let mut floor_masses_kg = [T::splat(0.0); N];
         let (mut stiffness, mut damping) = ([[T::splat(0.0); N]; N], [[T::splat(0.0); N]; N]);
         for i in 0..nf {
-            floor_masses_kg[i] = T::from_fn(|l| design(l).floor_masses_kg()[i]);
+            floor_masses_kg[i] = T::from_fn(|l| lumped.get(l).unwrap_or(&lumped[0])[i]);
             for j in 0..nf {
                 stiffness[i][j] = T::from_fn(|l| design(l).building_stiffness()[(i, j)]);
                 damping[i][j] = T::from_fn(|l| design(l).building_damping()[(i, j)]);
@@ -110,33 +113,33 @@ impl<T: Real, const N: usize> Packed<T, N> {
         self.varying
     }
 
+    /// The building's part of the equations ([`Floors`]).
+    #[inline(always)]
+    fn floors(&self) -> Floors<'_, T> {
+        Floors {
+            floors: self.floors,
+            stride: N,
+            mass: Mass::Lumped(&self.floor_masses_kg),
+            stiffness: self.stiffness.as_flattened(),
+            damping: self.damping.as_flattened(),
+        }
+    }
+
     /// Floor rows of the residual, `M_s (ẍ + a_g) + C_s ẋ + K_s x` (N); device rows zeroed.
     #[inline(always)]
     fn floor_residual(&self, s: StateRef<T>, a_g: T, r: &mut [T; N]) {
         for i in 0..N {
             r[i] = T::splat(0.0);
         }
-        for i in 0..self.floors {
-            let mut f = self.floor_masses_kg[i] * (s.a[i] + a_g);
-            for j in 0..self.floors {
-                f += self.stiffness[i][j] * s.q[j] + self.damping[i][j] * s.v[j];
-            }
-            r[i] = f;
-        }
+        self.floors().residual(s, a_g, r);
     }
 
     /// The building's part of the weighted tangent, column-major (`k[j][i]` is entry (i, j));
     /// device entries zeroed.
     #[inline(always)]
     fn floor_tangent(&self, w: TangentWeights, k: &mut [[T; N]; N]) {
-        let (ws, wd, wm) = (T::splat(w.stiffness), T::splat(w.damping), T::splat(w.mass));
         *k = [[T::splat(0.0); N]; N];
-        for j in 0..self.floors {
-            for i in 0..self.floors {
-                k[j][i] = ws * self.stiffness[j][i] + wd * self.damping[j][i];
-            }
-            k[j][j] += wm * self.floor_masses_kg[j];
-        }
+        self.floors().tangent(w, k.as_flattened_mut(), N);
     }
 
     /// Writes the residual `r` (N, or N·m for angles) at state `s` under ground acceleration

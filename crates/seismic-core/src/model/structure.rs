@@ -6,13 +6,17 @@ use nalgebra::DMatrix;
 use super::building::Building;
 use super::device::{check_device, Attachment, Coefficients, Device, Equations};
 use super::devices::{Absorber, AnyDevice};
+use super::floors::{Floors, Mass};
+use super::mass::FloorMass;
 use super::system::{Energies, Model, StateRef, TangentWeights};
 use crate::error::{Error, Result};
 
 /// Building plus devices; DOFs are the floors first, then each device's, in order.
 #[derive(Debug, Clone)]
 pub struct Structure {
-    floor_masses_kg: Vec<f64>,
+    floor_mass: FloorMass,
+    /// `M_s 1` per floor, kg (derived from `floor_mass`).
+    floor_influence: Vec<f64>,
     stiffness: DMatrix<f64>,
     damping: DMatrix<f64>,
     absorbers: Vec<Absorber>,
@@ -68,7 +72,8 @@ impl Structure {
         validate_all(&absorbers, building.storey_count(), gravity_m_s2)?;
         let attachments = attachments(&absorbers, building.storey_count(), equations, gravity_m_s2);
         Ok(Self {
-            floor_masses_kg: building.masses_kg().to_vec(),
+            floor_mass: building.mass().clone(),
+            floor_influence: building.mass().influence(),
             stiffness: building.stiffness_matrix(),
             damping: building.damping_matrix(),
             coefficients: coefficients(&absorbers, &attachments),
@@ -93,7 +98,8 @@ impl Structure {
             attachments,
             absorbers,
             equations,
-            floor_masses_kg: self.floor_masses_kg.clone(),
+            floor_mass: self.floor_mass.clone(),
+            floor_influence: self.floor_influence.clone(),
             stiffness: self.stiffness.clone(),
             damping: self.damping.clone(),
             gravity_m_s2: self.gravity_m_s2,
@@ -102,12 +108,12 @@ impl Structure {
 
     /// Number of floors.
     pub fn floor_count(&self) -> usize {
-        self.floor_masses_kg.len()
+        self.floor_mass.len()
     }
 
-    /// Floor masses, kg, from the ground up.
-    pub fn floor_masses_kg(&self) -> &[f64] {
-        &self.floor_masses_kg
+    /// The floors' mass, kg.
+    pub fn floor_mass(&self) -> &FloorMass {
+        &self.floor_mass
     }
 
     /// The building's stiffness matrix (floors × floors), N/m.
@@ -155,37 +161,27 @@ impl Structure {
         self.absorbers.iter().map(Absorber::device).zip(&self.attachments)
     }
 
-    /// Floor rows of the residual: `M_s (ẍ + a_g) + C_s ẋ + K_s x`.
-    fn floor_residual(&self, s: StateRef, a_g: f64, r: &mut [f64]) {
+    /// The building's part of the equations ([`Floors`]).
+    fn floors(&self) -> Floors<'_, f64> {
+        let mass = match &self.floor_mass {
+            FloorMass::Lumped(m) => Mass::Lumped(m),
+            FloorMass::Matrix(m) => Mass::Matrix { matrix: m.as_slice(), influence: &self.floor_influence },
+        };
         let n = self.floor_count();
-        // K_s and C_s are symmetric: column i is row i.
-        let rows = self.stiffness.as_slice().chunks_exact(n).zip(self.damping.as_slice().chunks_exact(n));
-        let (q, v) = (&s.q[..n], &s.v[..n]);
-        for ((ri, (k_row, c_row)), (m, a)) in
-            r[..n].iter_mut().zip(rows).zip(self.floor_masses_kg.iter().zip(&s.a[..n]))
-        {
-            let mut f = m * (a + a_g);
-            for ((kj, cj), (qj, vj)) in k_row.iter().zip(c_row).zip(q.iter().zip(v)) {
-                f += kj * qj + cj * vj;
-            }
-            *ri = f;
-        }
+        Floors { floors: n, stride: n, mass, stiffness: self.stiffness.as_slice(), damping: self.damping.as_slice() }
+    }
+
+    /// Floor rows of the residual: `M_s (ẍ + 1 a_g) + C_s ẋ + K_s x`.
+    fn floor_residual(&self, s: StateRef, a_g: f64, r: &mut [f64]) {
+        self.floors().residual(s, a_g, r);
     }
 
     /// The building's part of the tangent; the device entries are zeroed.
     fn floor_tangent(&self, w: TangentWeights, k: &mut DMatrix<f64>) {
-        let n = self.floor_count();
         let dofs = k.nrows();
-        let (ks, cs) = (self.stiffness.as_slice(), self.damping.as_slice());
         let flat = k.as_mut_slice();
         flat.fill(0.0);
-        for j in 0..n {
-            let column = &mut flat[j * dofs..j * dofs + n];
-            for ((kij, s_ij), c_ij) in column.iter_mut().zip(&ks[j * n..(j + 1) * n]).zip(&cs[j * n..(j + 1) * n]) {
-                *kij = w.stiffness * s_ij + w.damping * c_ij;
-            }
-            column[j] += w.mass * self.floor_masses_kg[j];
-        }
+        self.floors().tangent(w, flat, dofs);
     }
 
     /// Adds every device's residual rows (into `r`) and tangent entries (into `k`).
@@ -251,10 +247,10 @@ impl Model for Structure {
 }
 
 impl Structure {
-    /// The floors' part of the influence: their masses (the devices' rows are zeroed).
+    /// The floors' part of the influence: `M_s 1` (the devices' rows are zeroed).
     fn floor_influence(&self, b: &mut [f64]) {
         let n = self.floor_count();
-        b[..n].copy_from_slice(&self.floor_masses_kg);
+        b[..n].copy_from_slice(&self.floor_influence);
         b[n..].fill(0.0);
     }
 
@@ -263,7 +259,10 @@ impl Structure {
         let n = self.floor_count();
         let mut e = Energies::default();
         for i in 0..n {
-            e.kinetic_j += 0.5 * self.floor_masses_kg[i] * v[i] * v[i];
+            e.kinetic_j += match &self.floor_mass {
+                FloorMass::Lumped(m) => 0.5 * m[i] * v[i] * v[i],
+                FloorMass::Matrix(m) => (0..n).map(|j| 0.5 * v[i] * m[(i, j)] * v[j]).sum::<f64>(),
+            };
             for j in 0..n {
                 e.potential_j += 0.5 * q[i] * self.stiffness[(i, j)] * q[j];
                 e.dissipation_w += v[i] * self.damping[(i, j)] * v[j];

@@ -59,9 +59,20 @@ impl TangentWeights {
 
 /// Equations of motion relative to the ground, written as a residual
 /// `r(q, q̇, q̈, a_g) = M(q) q̈ + f(q, q̇) + b(q) a_g = 0` (N, or N·m for angles).
+///
+/// The model owns its committed state (OpenSees' `commitState`): every evaluation reads the
+/// last committed state and the trial state it is given, and changes nothing, so a step that
+/// Newton cannot solve is retried (halved) from the committed state as it stands; a driver calls
+/// [`Model::commit`] once a step has converged. An element whose forces depend on its history (a
+/// yielding storey) keeps that history there; one without history has nothing to commit.
 pub trait Model {
     /// Number of degrees of freedom.
     fn dof_count(&self) -> usize;
+    /// Makes the converged state `s` at the end of a step the committed one, from which the next
+    /// step's evaluations start. The default (no element with history) keeps nothing.
+    fn commit(&mut self, s: StateRef) {
+        let _ = s;
+    }
     /// Writes the residual into `r` for ground acceleration `a_g_m_s2`.
     fn residual(&self, s: StateRef, a_g_m_s2: f64, r: &mut [f64]);
     /// Writes the weighted tangent into `k` (overwriting it).

@@ -57,7 +57,7 @@ impl Newmark {
     /// interval, committing every analysis step to `recorder` (the driver with this rule).
     pub fn integrate<M: Model>(
         &self,
-        model: &M,
+        model: &mut M,
         excitation: &(impl Excitation + ?Sized),
         substeps: usize,
         recorder: &mut impl Recorder,

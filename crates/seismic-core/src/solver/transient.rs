@@ -22,9 +22,10 @@ pub struct DriverSettings {
 }
 
 /// Steps `model` from rest through `excitation` with `substeps` analysis steps per interval,
-/// by `rule`, committing every analysis step to `recorder`.
+/// by `rule`, committing every converged step (sub-steps included) to the model
+/// ([`Model::commit`]) and every analysis step to `recorder`.
 pub fn integrate<M: Model, R: IntegrationRule + ?Sized, E: Excitation + ?Sized>(
-    model: &M,
+    model: &mut M,
     rule: &R,
     settings: &DriverSettings,
     excitation: &E,
@@ -37,7 +38,7 @@ pub fn integrate<M: Model, R: IntegrationRule + ?Sized, E: Excitation + ?Sized>(
     let mut work = NewtonWork::new(n);
     let mut mass = DMatrix::zeros(n, n);
     let a_g0 = excitation.at_step(0, substeps);
-    if !accelerations(model, &step.st.q0, &step.st.v0, a_g0, &mut mass, &mut step.st.a0) {
+    if !accelerations(&*step.model, &step.st.q0, &step.st.v0, a_g0, &mut mass, &mut step.st.a0) {
         return Err(IntegrationError::SingularMass { time_s: 0.0 });
     }
     recorder.commit(0.0, a_g0, StateRef { q: &step.st.q0, v: &step.st.v0, a: &step.st.a0 });
@@ -61,7 +62,7 @@ pub fn integrate<M: Model, R: IntegrationRule + ?Sized, E: Excitation + ?Sized>(
 
 /// One step as a nonlinear system in the end displacements.
 struct Step<'m, M, R: ?Sized> {
-    model: &'m M,
+    model: &'m mut M,
     rule: &'m R,
     st: StepState,
     h: f64,
@@ -153,6 +154,7 @@ impl<E: Excitation + ?Sized> Driver<'_, E> {
                 stats.newton_iterations += iterations;
                 // Newton's last evaluation was the residual at q1: v1 and a1 belong to it.
                 step.st.commit(q1);
+                step.model.commit(StateRef { q: &step.st.q0, v: &step.st.v0, a: &step.st.a0 });
                 Ok(())
             }
             Err(failure) if depth >= self.settings.max_halvings => {
