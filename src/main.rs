@@ -183,7 +183,7 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         cli::Command::Identify { measured, .. } => {
             let m = seismic::identify::read_measurement(&measured, &scenario.identify)?;
             let mut folder = OutputDir::open(&dir, &inputs)?;
-            let id = computed(seismic::identify::identify(&scenario.identify_subject(), &scenario.identify, &m))?;
+            let id = computed(seismic::app::identify(&scenario, &m))?;
             say(&seismic::output::identify_table(&id));
             let files = seismic::output::write_identify(&id, &mut folder)?;
             for w in &id.warnings {

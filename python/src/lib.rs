@@ -443,7 +443,7 @@ fn identify(py: Python<'_>, scenario: &Scenario, measured: PathBuf) -> PyResult<
     let s = scenario.inner.clone();
     let result = interruptible(py, None, move |_| {
         let m = seismic::identify::read_measurement(&measured, &s.identify)?;
-        let id = seismic::identify::identify(&s.identify_subject(), &s.identify, &m)?;
+        let id = seismic::app::identify(&s, &m)?;
         Ok::<_, Error>((
             seismic::output::identify_json(&id)?,
             seismic::output::amplitude_ratio_csv(&id)?,

@@ -195,3 +195,9 @@ pub(crate) fn frf_inner(scenario: &Scenario, records: &[GroundMotion]) -> Result
         log_amplitude: r.frf_log_amplitude,
     })
 }
+
+/// `seismic identify`: the parameters of `[identify] fit` fitted to measurement `m` (read by
+/// [`crate::identify::read_measurement`]), starting from the scenario's building and absorbers.
+pub fn identify(scenario: &Scenario, m: &crate::identify::Measurement) -> Result<crate::identify::Identification> {
+    crate::identify::identify(&scenario.identify_subject(), &scenario.identify, m)
+}
