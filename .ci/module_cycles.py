@@ -3,8 +3,10 @@
 when it names it in a path (`use crate::a::b`, `super::x`, `crate::a::f()`), on the module
 that holds the item named, or, for a name a module re-exports (`pub use child::X`), on the
 re-exporting module. Declaring a child (`mod child;`) is not a dependency; re-exporting from it
-is. Prints every circle (strongly connected component of two or more modules, or a module
-that re-exports from a child that imports it back) and exits 1 when there is one.
+is. Prints every circle (a strongly connected component of two or more modules: a module that
+re-exports from a child that imports it back is one), then every circle between the crate's
+top-level modules (its layers: one depends on another when any module inside it does), and
+exits 1 when there is one.
 
 Usage: python3 .ci/module_cycles.py [crate_src_dir ...]  (default: src crates/*/src)
 """
@@ -52,6 +54,7 @@ def strip_comments_and_strings(text):
 
 def expand_use(tree):
     """`a::{b, c::{d, e}}` -> ['a::b', 'a::c::d', 'a::c::e'] (aliases and globs dropped)."""
+    tree = re.sub(r"\s+as\s+\w+", "", tree)
     tree = re.sub(r"\s+", "", tree)
 
     def split_top(s):
@@ -73,8 +76,6 @@ def expand_use(tree):
     def go(prefix, s):
         i = s.find("{")
         if i < 0:
-            s = re.sub(r"as\w+$", "", s) if "as" in s and "::" not in s.split("as")[-1] else s
-            s = s.split(" as ")[0]
             return [prefix + s]
         head, body = s[:i], s[i + 1:s.rfind("}")]
         res = []
@@ -93,9 +94,7 @@ class Crate:
         if not root.exists():
             root = self.src / "main.rs"
         self.walk((), root)
-        self.reexports = {}  # module -> {name: target module}
         self.deps = {m: set() for m in self.files}
-        self.children_reexported = {m: set() for m in self.files}
 
     def walk(self, path, file):
         self.files[path] = file
@@ -155,16 +154,12 @@ class Crate:
                 return mod
 
             for m in USE_RE.finditer(text):
-                public = re.search(r"\bpub(\([^)]*\))?\s+$", text[max(0, m.start() - 20):m.start()]) is not None
                 here = scope(m.start())
                 for path in expand_use(m.group(1)):
                     segs = [s for s in path.split("::") if s and s != "*"]
                     target = self.resolve(here, segs)
-                    if target is None:
-                        continue
-                    self.add(mod, target)
-                    if public and here == mod and target[:len(mod)] == mod and target != mod:
-                        self.children_reexported[mod].add(target)
+                    if target is not None:
+                        self.add(mod, target)
             for m in PATH_RE.finditer(text):
                 segs = [s.strip() for s in m.group(1).split("::")]
                 target = self.resolve(scope(m.start()), segs)
@@ -179,7 +174,22 @@ class Crate:
             self.deps[a].add(b)
 
 
-def circles(crate):
+def top_level(crate):
+    """The graph of the crate's top-level modules: one depends on another when any module
+    inside it depends on any module inside the other (the layers the docs describe)."""
+    deps = {}
+    for a, targets in crate.deps.items():
+        ta = a[:1]
+        deps.setdefault(ta, set())
+        for b in targets:
+            tb = b[:1]
+            if tb != ta and ta and tb:
+                deps[ta].add(tb)
+    return deps
+
+
+def circles(crate, graph=None):
+    graph = crate.deps if graph is None else graph
     index, low, stack, on, out, counter = {}, {}, [], set(), [], [0]
     sys.setrecursionlimit(10000)
 
@@ -188,7 +198,7 @@ def circles(crate):
         counter[0] += 1
         stack.append(v)
         on.add(v)
-        for w in crate.deps[v]:
+        for w in graph.get(v, ()):
             if w not in index:
                 strong(w)
                 low[v] = min(low[v], low[w])
@@ -205,7 +215,7 @@ def circles(crate):
             if len(comp) > 1:
                 out.append(sorted(comp))
 
-    for v in crate.deps:
+    for v in graph:
         if v not in index:
             strong(v)
     return out
@@ -228,6 +238,15 @@ def main(args):
                 for b in sorted(crate.deps[a]):
                     if b in comp:
                         print(f"    {name(crate, a)} -> {name(crate, b)}")
+        layers = top_level(crate)
+        for comp in circles(crate, layers):
+            found += 1
+            print(f"circle between the top-level modules of {d}: " + " <-> ".join("::".join(m) for m in comp))
+            for a in comp:
+                for b in sorted(layers[a]):
+                    if b in comp:
+                        why = [(x, y) for x in crate.deps for y in crate.deps[x] if x[:1] == a and y[:1] == b]
+                        print(f"    {'::'.join(a)} -> {'::'.join(b)} ({name(crate, why[0][0])} -> {name(crate, why[0][1])})")
     if found:
         print(f"{found} import circles")
         return 1

@@ -4,8 +4,8 @@
 //! The physics and numerics live in the `seismic-core` crate (re-exported here under the same
 //! module names); this crate adds scenarios (TOML → typed settings, [`scenario`]), the jobs both
 //! the binary and the Python module run ([`app`], [`sweep`], [`validate`]) and their outputs
-//! ([`output`]). Layers, each depending only on those below: [`app`] → [`design`],
-//! [`metrics`] → [`solver`] → [`model`] → [`record`].
+//! ([`output`]). Layers, each depending only on those below: [`output`] → [`sweep`],
+//! [`validate`] → [`app`] → [`scenario`] → the core.
 //!
 //! Examples: the book's chapter "From Rust" (`docs/src/rust.md`), whose code runs as this
 //! crate's doc-tests.

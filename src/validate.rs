@@ -268,8 +268,8 @@ fn validate_inner(s: &Scenario, peer: Option<&Path>) -> Result<Validation> {
         &mut checks,
     );
     if let Some(path) = peer {
-        let text = crate::input::read_text(path, crate::input::MAX_INPUT_BYTES)
-            .map_err(|e| Error::input_message(path, String::from(e)))?;
+        let text =
+            crate::input::read_text(path, crate::input::MAX_INPUT_BYTES).map_err(|e| Error::input(path, "", e))?;
         let json: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::input(path, "", e))?;
         // The peer steps at the starting step (1/200 of the shortest period), once: so does ours here.
         let mut single = s.clone();

@@ -34,7 +34,7 @@ fn readme_scenario_runs() {
     let blocks = toml_blocks(&repo().join("README.md"));
     assert_eq!(blocks.len(), 1, "the README shows one scenario");
     let lines = blocks[0].lines().filter(|l| !l.trim().is_empty()).count();
-    assert!(lines <= 13, "the README's scenario is short ({lines} lines)");
+    assert!(lines <= 12, "the README's scenario is twelve lines ({lines})");
     let scenario = Scenario::parse(&blocks[0], Path::new("first.toml")).unwrap();
     let report = seismic::app::run(&scenario).unwrap();
     // Den Hartog's fixed points for a pendulum of mass ratio 0.12: f = 1 / (1 + μ).

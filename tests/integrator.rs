@@ -353,7 +353,7 @@ impl Recorder for Steps {
 fn the_driver_commits_every_converged_step_to_the_model() {
     // Each converged step, and each converged half of a halved one, is committed to the model
     // with the state it converged to: a run of n steps without halvings commits n states, the
-    // recorder's; with halvings, two per halved step (the half steps' ends).
+    // recorder's; each halving adds one.
     let s = scenario("kobe");
     let ground = sine_pulse();
     let n = 4;
@@ -370,15 +370,17 @@ fn the_driver_commits_every_converged_step_to_the_model() {
     settings.newton.max_iterations = 1;
     settings.newton.tolerance = 1e-12;
     let kobe = app::load_records(&s).unwrap().remove(0).scaled(3.0);
+    let counting = common::Counting { ground: &kobe, halvings: Default::default() };
     let mut model = Committing { inner: paper_structure(&s, Equations::Nonlinear), committed: Vec::new() };
     let n = app::substeps(&model.inner, kobe.dt_s(), None);
     let mut seen = Steps::default();
-    let stats = Newmark::new(settings).integrate(&mut model, &kobe, n, &mut seen).unwrap();
-    let steps = kobe.step_count(n);
-    assert!(stats.retried_steps > 0, "{stats:?}");
-    assert!(model.committed.len() > steps, "{} commits for {steps} steps", model.committed.len());
-    // The recorder's states are among the committed ones, in order (a halved step commits its
-    // halves; the second half's end is the step's).
+    let stats = Newmark::new(settings).integrate(&mut model, &counting, n, &mut seen).unwrap();
+    let (steps, halvings) = (kobe.step_count(n), counting.halvings.into_inner());
+    assert!(stats.retried_steps > 0 && halvings > 0, "{stats:?}");
+    // A halving replaces one step by two converged halves: one more commit each.
+    assert_eq!(model.committed.len(), steps + halvings);
+    // The recorder's states are among the committed ones, in order (a halved step's second
+    // half ends where the step does).
     let mut rest = model.committed.iter();
     for q in &seen.0 {
         assert!(rest.any(|c| c == q), "a recorded state was never committed");

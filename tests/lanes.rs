@@ -6,6 +6,7 @@
 //! lane loops' AVX2 copies and default-build copies give the same bits, and where the CPU has
 //! AVX-512 its eight lanes do what one design alone does.
 
+mod common;
 #[path = "common/designs.rs"]
 mod designs;
 
@@ -200,8 +201,42 @@ fn hht_and_generalised_alpha_take_the_fixed_size_path_and_agree_with_the_general
                 assert!((x / y - 1.0).abs() < 1e-9, "{equations:?} {}: {x} against {y}", rule.name);
             }
             assert_eq!(outcome.stats, general_stats, "{equations:?} {}", rule.name);
-            // What `seismic run` takes for this integrator: the fixed-size path, bit for bit.
+            // What `seismic run` takes for this integrator: the fixed-size path, bit for bit; and
+            // a sweep's lanes, two designs at once, each bit for bit its run alone.
             assert_eq!(alone(model, &ground, n, &a).unwrap(), fixed, "{equations:?} {}", rule.name);
+            let lanes = app::simulate_lanes(&[model, model], &ground, n, &a).unwrap().expect("the rule takes lanes");
+            assert_eq!(lanes, vec![Some(fixed.clone()), Some(fixed)], "{equations:?} {}", rule.name);
+        }
+    }
+    // Halved steps (one Newton iteration against 1e-12 under three times Kobe): the sub-steps'
+    // excitation and weighted states. With one iteration allowed every converged solve takes
+    // exactly one and each halving turns one solve into two, on either path: iterations = steps
+    // + halvings. Which steps converge in one iteration is decided at the margin by rounding,
+    // which differs between the paths (pivoted dense against condensed elimination), so the
+    // two may halve a step or two apart; their peaks agree to the truncation error of a step.
+    let kobe = ground.scaled(3.0);
+    let model = &structures(&s, &[1.0], Equations::Nonlinear)[0];
+    let n = app::substeps(model, kobe.dt_s(), None);
+    for (_, rule) in rules {
+        let mut driver = s.analysis.newmark.driver();
+        (driver.newton.max_iterations, driver.newton.tolerance) = (1, 1e-12);
+        let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
+        let counting = common::Counting { ground: &kobe, halvings: Default::default() };
+        let mut rec = ResponseRecorder::new(Layout::of(model, 2), 4, None);
+        let outcome = seismic::solver::lockstep::integrate(&packed, &rule, &driver, &counting, n, &mut rec).unwrap();
+        assert!(outcome.failures[0].is_none(), "{:?}", outcome.failures);
+        let (fixed, fixed_halvings) = (rec.finish().0, counting.halvings.into_inner());
+        let counting = common::Counting { ground: &kobe, halvings: Default::default() };
+        let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
+        let general_stats =
+            seismic::solver::transient::integrate(&mut model.clone(), &rule, &driver, &counting, n, &mut rec).unwrap();
+        let (general, general_halvings) = (rec.finish().0, counting.halvings.into_inner());
+        for (stats, halvings) in [(outcome.stats, fixed_halvings), (general_stats, general_halvings)] {
+            assert!(stats.retried_steps > 0, "{}: {stats:?}", rule.name);
+            assert_eq!(stats.newton_iterations, stats.steps + halvings, "{}: {stats:?}", rule.name);
+        }
+        for (x, y) in fixed.displacement.iter().zip(&general.displacement) {
+            assert!((x / y - 1.0).abs() < 1e-6, "{} halved: {x} against {y}", rule.name);
         }
     }
 }
@@ -361,28 +396,6 @@ fn assert_apart_in_lanes(s: &Scenario, a: &Structure, b: &Structure) {
     }
 }
 
-/// An excitation that counts the mid-step values asked for: one per halved step.
-struct Counting<'a> {
-    ground: &'a GroundMotion,
-    halvings: std::sync::atomic::AtomicUsize,
-}
-
-impl seismic::solver::Excitation for Counting<'_> {
-    fn interval_s(&self) -> f64 {
-        self.ground.interval_s()
-    }
-    fn intervals(&self) -> usize {
-        self.ground.intervals()
-    }
-    fn at_step(&self, k: usize, substeps: usize) -> f64 {
-        self.ground.at_step(k, substeps)
-    }
-    fn at(&self, t_s: f64) -> f64 {
-        self.halvings.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        self.ground.at(t_s)
-    }
-}
-
 #[test]
 fn newton_iterations_count_the_converged_solves_on_both_paths() {
     // With one iteration allowed every converged solve takes exactly one, and each halving
@@ -398,14 +411,14 @@ fn newton_iterations_count_the_converged_solves_on_both_paths() {
     let model = &structures(&s, &[1.0], Equations::Nonlinear)[0];
     let n = app::substeps(model, ground.dt_s(), None);
     let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
-    let counting = Counting { ground: &shifted, halvings: Default::default() };
+    let counting = common::Counting { ground: &shifted, halvings: Default::default() };
     let mut rec = ResponseRecorder::new(Layout::of(model, 2), 4, None);
     let outcome =
         seismic::solver::lockstep::integrate(&packed, &settings.rule(), &settings.driver(), &counting, n, &mut rec)
             .unwrap();
     assert!(outcome.failures[0].is_none());
     let fixed = (outcome.stats, counting.halvings.into_inner());
-    let counting = Counting { ground: &shifted, halvings: Default::default() };
+    let counting = common::Counting { ground: &shifted, halvings: Default::default() };
     let general = Newmark::new(settings).integrate(&mut model.clone(), &counting, n, &mut rec).unwrap();
     for (stats, halvings) in [fixed, (general, counting.halvings.into_inner())] {
         println!("{stats:?}, {halvings} halvings");

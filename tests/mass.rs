@@ -9,7 +9,7 @@ mod common;
 use nalgebra::{DMatrix, DVector};
 use seismic::app;
 use seismic::metrics::{Layout, ResponseRecorder};
-use seismic::model::{Building, FloorMass, Model, Structure};
+use seismic::model::{Absorber, Building, Equations, FloorMass, Model, SpringMass, Structure};
 use seismic::scenario::{IntegratorName, Scenario};
 
 /// Masses (kg) and storey stiffness (N/m) of a two-storey building with coupled floor masses.
@@ -88,4 +88,48 @@ fn a_mass_matrix_that_is_not_symmetric_or_not_positive_definite_is_refused() {
     let indefinite = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
     let err = Building::with_mass_matrix(indefinite, vec![K_STOREY; 2], ZETA.to_vec()).unwrap_err().to_string();
     assert!(err.contains("not positive definite"), "{err}");
+}
+
+#[test]
+fn a_spring_mass_on_a_full_mass_building_responds_as_the_exact_solution_says() {
+    // A spring-mass on floor 2 (DOF 3, relative to the ground) assembled by hand around the
+    // full-mass building: M3 = [M 0; 0 m], K3 and C3 with the absorber's spring and dashpot
+    // between floor 2 and its mass, influence [M 1; m].
+    let (md, kd, cd) = (0.3, 120.0, 0.8);
+    let [l1, l2] = closed_form_eigenvalues();
+    let (w1, w2) = (l1.sqrt(), l2.sqrt());
+    let a1 = 2.0 * (ZETA[1] * w2 - ZETA[0] * w1) / (w2 * w2 - w1 * w1);
+    let a0 = 2.0 * ZETA[0] * w1 - a1 * w1 * w1;
+    let (mut m3, mut c3, mut k3) = (DMatrix::zeros(3, 3), DMatrix::zeros(3, 3), DMatrix::zeros(3, 3));
+    m3.view_mut((0, 0), (2, 2)).copy_from(&mass());
+    m3[(2, 2)] = md;
+    c3.view_mut((0, 0), (2, 2)).copy_from(&(mass() * a0 + stiffness() * a1));
+    k3.view_mut((0, 0), (2, 2)).copy_from(&stiffness());
+    for (matrix, value) in [(&mut c3, cd), (&mut k3, kd)] {
+        matrix[(1, 1)] += value;
+        matrix[(2, 2)] += value;
+        matrix[(1, 2)] -= value;
+        matrix[(2, 1)] -= value;
+    }
+    let b = DVector::from_column_slice(&[3.4, 2.9, md]);
+    let mut s = Scenario::parse("name = \"full\"\n[[records]]\nfile = \"elcentro\"\n", "full.toml".as_ref()).unwrap();
+    let ground = app::load_records(&s).unwrap().remove(0);
+    let absorber = Absorber::new(SpringMass { floor: 2, mass_kg: md, stiffness_n_per_m: kd, damping_ns_per_m: cd });
+    let model = Structure::new(&building(), vec![absorber], Equations::Linear, 9.81).unwrap();
+    let n = app::substeps(&model, ground.dt_s(), None);
+    let reference = common::exact_linear(&(m3, c3, k3, b), ground.samples_m_s2(), ground.dt_s(), n);
+    for dof in [1, 2] {
+        let reference_peak = common::peak(reference.iter().map(|q| q[dof]));
+        for (integrator, tolerance) in [(IntegratorName::Exact, 1e-9), (IntegratorName::Newmark, 1e-3)] {
+            s.analysis.integrator = integrator;
+            let mut rec = ResponseRecorder::new(Layout::of(&model, 2), model.dof_count(), Some(1));
+            app::simulate(&model, &ground, n, &s.analysis, &mut rec).unwrap();
+            let (_, history) = rec.finish();
+            let peak = common::peak(history.q.chunks(history.dof_count).map(|q| q[dof]));
+            assert!(
+                (peak / reference_peak - 1.0).abs() < tolerance,
+                "{integrator:?} DOF {dof}: {peak} against {reference_peak}"
+            );
+        }
+    }
 }

@@ -93,8 +93,8 @@ pub fn sweep_table_csv(rows: &[SweepRow], columns: &SweepColumns) -> Result<Vec<
 
 /// Reads a `j1_table.csv` written by a sweep of a scenario with `columns` (for `seismic merge`).
 pub fn read_sweep_table(path: &Path, columns: &SweepColumns) -> Result<Vec<SweepRow>> {
-    let bytes = crate::input::read_limited(path, crate::input::MAX_INPUT_BYTES)
-        .map_err(|e| Error::input_message(path, String::from(e)))?;
+    let bytes =
+        crate::input::read_limited(path, crate::input::MAX_INPUT_BYTES).map_err(|e| Error::input(path, "", e))?;
     let mut reader = csv::Reader::from_reader(bytes.as_slice());
     let header = reader.headers().map_err(|e| Error::input(path, "header", e))?.clone();
     if header.iter().ne(columns.names.iter().map(String::as_str)) {

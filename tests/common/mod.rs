@@ -16,6 +16,7 @@ pub mod cli;
 
 use nalgebra::{DMatrix, DVector, Matrix4, SVector, Vector4};
 use ode_solvers::{Dop853, OutputType, System};
+use seismic::solver::Excitation as _;
 
 pub const G: f64 = 9.81;
 pub const M1: f64 = 3.035;
@@ -297,4 +298,28 @@ impl AsRef<std::path::Path> for Scratch {
 /// A [`Scratch`] folder for the test `name`.
 pub fn scratch(name: &str) -> Scratch {
     Scratch(tempfile::Builder::new().prefix(&format!("seismic-test-{name}-")).tempdir().unwrap())
+}
+
+/// An excitation that counts the mid-step values asked for: one per halved step.
+pub struct Counting<'a> {
+    /// The record.
+    pub ground: &'a seismic::record::GroundMotion,
+    /// Calls of `at` so far: one per halved step.
+    pub halvings: std::sync::atomic::AtomicUsize,
+}
+
+impl seismic::solver::Excitation for Counting<'_> {
+    fn interval_s(&self) -> f64 {
+        self.ground.interval_s()
+    }
+    fn intervals(&self) -> usize {
+        self.ground.intervals()
+    }
+    fn at_step(&self, k: usize, substeps: usize) -> f64 {
+        self.ground.at_step(k, substeps)
+    }
+    fn at(&self, t_s: f64) -> f64 {
+        self.halvings.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.ground.at(t_s)
+    }
 }

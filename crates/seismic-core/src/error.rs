@@ -30,13 +30,13 @@ pub enum Error {
     Model(String),
     /// The time integration failed (divergence, Newton failure, non-finite state).
     #[error("{0}")]
-    Integration(#[from] crate::solver::failure::IntegrationError),
+    Integration(#[from] crate::failure::IntegrationError),
     /// The analysis of one record failed.
     #[error("{record}: {source}")]
     Analysis {
         record: String,
         #[source]
-        source: crate::solver::failure::IntegrationError,
+        source: crate::failure::IntegrationError,
     },
     /// The job was asked to stop ([`crate::interrupt`], Ctrl-C) before its results were
     /// complete; they are not written.
@@ -92,7 +92,8 @@ impl Error {
 #[error("{message}")]
 #[non_exhaustive]
 pub struct Invalid {
-    /// The key or parameter concerned, as written in scenarios (`length_m`), where one is.
+    /// The key or parameter concerned, where one is: a scenario key (`length_m`) or, for a
+    /// device's own check, the parameter as its message names it (`pendulum length`).
     pub key: Option<String>,
     /// What is wrong (names the value and its unit).
     pub message: String,

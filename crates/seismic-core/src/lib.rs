@@ -5,9 +5,11 @@
 //! ([`design`]), the frequency response ([`frf`]), identification's fit ([`identify`]) and the
 //! response metrics ([`metrics`]). Every quantity is SI (kg, m, s, N, rad).
 //!
-//! Layers, each depending only on those below: [`design`], [`metrics`] → [`solver`] →
-//! [`model`] → [`record`]. Errors are typed ([`Error`]), each naming its file, key, line or
-//! record.
+//! Layers, each depending only on those below (no module imports one that imports it back,
+//! checked by `.ci/module_cycles.py`): [`failure`] and [`error`] at the bottom; [`record`],
+//! [`lanes`] and [`model`]; [`solver`] over the model and the records; [`metrics`], [`frf`],
+//! [`design`] and [`spectrum`] over those; [`identify`] at the top. Errors are typed
+//! ([`Error`]), each naming its file, key, line or record.
 
 // The numerical kernels index several arrays of one length by one DOF, lane or frequency index,
 // and the checks write `!(x <= limit)` so that NaN is refused along with out-of-range values.
@@ -16,6 +18,7 @@
 pub mod accuracy;
 pub mod design;
 pub mod error;
+pub mod failure;
 pub mod frf;
 pub mod generate;
 pub mod identify;

@@ -54,7 +54,9 @@ impl Building {
 
     /// A building whose floors' mass is the symmetric positive-definite matrix `mass_kg`
     /// (floors × floors, kg), with storey stiffnesses (N/m) and modal damping ratios (-), one of
-    /// each per storey; every value is checked.
+    /// each per storey; every value is checked. The matrix is kept as `(M + Mᵀ)/2` (it may be
+    /// asymmetric by rounding, 1e-12 of its largest entry), and as lumped masses where it is
+    /// diagonal (the fast case).
     pub fn with_mass_matrix(
         mass_kg: DMatrix<f64>,
         storey_stiffness_n_per_m: Vec<f64>,
@@ -79,10 +81,14 @@ impl Building {
                 i + 1
             )));
         }
-        if mass_kg.clone().cholesky().is_none() {
+        let symmetric = 0.5 * (&mass_kg + mass_kg.transpose());
+        if symmetric.clone().cholesky().is_none() {
             return Err(Error::Model("the mass matrix is not positive definite".into()));
         }
-        b.mass = FloorMass::Matrix(mass_kg);
+        let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || symmetric[(i, j)] == 0.0));
+        if !diagonal {
+            b.mass = FloorMass::Matrix(symmetric);
+        }
         Ok(b)
     }
 
@@ -145,9 +151,8 @@ impl Building {
                 (a, BackToFloors::Scale(inv_sqrt_m))
             }
             FloorMass::Matrix(m) => {
-                // Positive definite: checked when the building was made.
-                let l = m.clone().cholesky().map(|c| c.l()).unwrap_or_else(|| DMatrix::identity(n, n));
-                let l_inv = l.try_inverse().unwrap_or_else(|| DMatrix::identity(n, n));
+                let l = m.clone().cholesky().expect("positive definite: checked when the building was made").l();
+                let l_inv = l.try_inverse().expect("a Cholesky factor of a positive-definite matrix is invertible");
                 let a = &l_inv * &k * l_inv.transpose();
                 (0.5 * (&a + a.transpose()), BackToFloors::Matrix(l_inv.transpose()))
             }

@@ -237,7 +237,7 @@ pub fn validate_common(floor: usize, mass_kg: f64, floors: usize) -> Result<(), 
     }
     if !(mass_kg.is_finite() && mass_kg > 0.0) {
         return Err(Invalid::key(
-            "mass_kg",
+            "absorber mass",
             format!("absorber mass {} kg must be positive", crate::numbers::show(mass_kg)),
         ));
     }

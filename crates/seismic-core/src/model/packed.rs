@@ -113,15 +113,14 @@ impl<T: Real, const N: usize> Packed<T, N> {
         self.varying
     }
 
-    /// The building's part of the equations ([`Floors`]).
+    /// The building's part of the equations ([`Floors`]), its arrays read as arrays.
     #[inline(always)]
-    fn floors(&self) -> Floors<'_, T> {
+    fn floors(&self) -> Floors<'_, T, [[T; N]; N]> {
         Floors {
             floors: self.floors,
-            stride: N,
             mass: Mass::Lumped(&self.floor_masses_kg),
-            stiffness: self.stiffness.as_flattened(),
-            damping: self.damping.as_flattened(),
+            stiffness: &self.stiffness,
+            damping: &self.damping,
         }
     }
 
@@ -139,7 +138,7 @@ impl<T: Real, const N: usize> Packed<T, N> {
     #[inline(always)]
     fn floor_tangent(&self, w: TangentWeights, k: &mut [[T; N]; N]) {
         *k = [[T::splat(0.0); N]; N];
-        self.floors().tangent(w, k.as_flattened_mut(), N);
+        self.floors().tangent(w, k);
     }
 
     /// Writes the residual `r` (N, or N·m for angles) at state `s` under ground acceleration

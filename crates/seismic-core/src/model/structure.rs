@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use super::building::Building;
 use super::device::{check_device, Attachment, Coefficients, Device, Equations};
 use super::devices::{Absorber, AnyDevice};
-use super::floors::{Floors, Mass};
+use super::floors::{Floors, Mass, Strided};
 use super::mass::FloorMass;
 use super::system::{Energies, Model, StateRef, TangentWeights};
 use crate::error::{Error, Result};
@@ -161,19 +161,31 @@ impl Structure {
         self.absorbers.iter().map(Absorber::device).zip(&self.attachments)
     }
 
-    /// The building's part of the equations ([`Floors`]).
-    fn floors(&self) -> Floors<'_, f64> {
-        let mass = match &self.floor_mass {
-            FloorMass::Lumped(m) => Mass::Lumped(m),
-            FloorMass::Matrix(m) => Mass::Matrix { matrix: m.as_slice(), influence: &self.floor_influence },
-        };
+    /// `work` on the building's part of the equations ([`Floors`]), its matrices read by
+    /// columns.
+    fn with_floors<O>(&self, work: impl FnOnce(&Floors<'_, f64, Strided<&[f64]>>) -> O) -> O {
         let n = self.floor_count();
-        Floors { floors: n, stride: n, mass, stiffness: self.stiffness.as_slice(), damping: self.damping.as_slice() }
+        fn strided(m: &DMatrix<f64>) -> Strided<&[f64]> {
+            Strided { data: m.as_slice(), stride: m.nrows() }
+        }
+        let (stiffness, damping) = (strided(&self.stiffness), strided(&self.damping));
+        let full = match &self.floor_mass {
+            FloorMass::Lumped(_) => None,
+            FloorMass::Matrix(m) => Some(strided(m)),
+        };
+        let mass = match (&self.floor_mass, &full) {
+            (FloorMass::Lumped(m), _) => Mass::Lumped(m),
+            (FloorMass::Matrix(_), full) => Mass::Matrix {
+                matrix: full.as_ref().expect("made above for a full mass"),
+                influence: &self.floor_influence,
+            },
+        };
+        work(&Floors { floors: n, mass, stiffness: &stiffness, damping: &damping })
     }
 
     /// Floor rows of the residual: `M_s (ẍ + 1 a_g) + C_s ẋ + K_s x`.
     fn floor_residual(&self, s: StateRef, a_g: f64, r: &mut [f64]) {
-        self.floors().residual(s, a_g, r);
+        self.with_floors(|f| f.residual(s, a_g, r));
     }
 
     /// The building's part of the tangent; the device entries are zeroed.
@@ -181,7 +193,7 @@ impl Structure {
         let dofs = k.nrows();
         let flat = k.as_mut_slice();
         flat.fill(0.0);
-        self.floors().tangent(w, flat, dofs);
+        self.with_floors(|f| f.tangent(w, &mut Strided { data: flat, stride: dofs }));
     }
 
     /// Adds every device's residual rows (into `r`) and tangent entries (into `k`).

@@ -62,9 +62,12 @@ impl TangentWeights {
 ///
 /// The model owns its committed state (OpenSees' `commitState`): every evaluation reads the
 /// last committed state and the trial state it is given, and changes nothing, so a step that
-/// Newton cannot solve is retried (halved) from the committed state as it stands; a driver calls
-/// [`Model::commit`] once a step has converged. An element whose forces depend on its history (a
-/// yielding storey) keeps that history there; one without history has nothing to commit.
+/// Newton cannot solve is retried (halved) from the committed state as it stands; the transient
+/// driver calls [`Model::commit`] once a step (or a half step) has converged. An element whose
+/// forces depend on its history (a yielding storey) keeps that history there; one without
+/// history has nothing to commit. Every element today has none: the fixed-size path
+/// ([`Packed`](super::packed::Packed)) and the reference integrators (Dop853, the exact
+/// solution) step such models only.
 pub trait Model {
     /// Number of degrees of freedom.
     fn dof_count(&self) -> usize;

@@ -1,7 +1,7 @@
 //! What every analysis shares: the [`Recorder`] it commits its steps to, its counters, the stop
 //! check and the initial accelerations.
 
-use super::failure::IntegrationError;
+use crate::failure::IntegrationError;
 use crate::model::system::{Model, StateRef, TangentWeights};
 
 /// Sees every committed step of an analysis (an OpenSees recorder); `T` holds one design

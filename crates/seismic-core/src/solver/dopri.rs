@@ -13,7 +13,7 @@ use ode_solvers::{Dop853, OutputType, System};
 
 use super::analysis::{accelerations, IntegrationStats, Recorder};
 use super::excitation::Excitation;
-use super::failure::{check_state, IntegrationError};
+use crate::failure::{check_state, IntegrationError};
 use crate::model::{Model, StateRef};
 
 /// Error tolerances of the reference integrator.

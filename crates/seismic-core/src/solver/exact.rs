@@ -8,7 +8,7 @@ use crate::model::LinearSystem;
 
 use super::analysis::{IntegrationStats, Recorder};
 use super::excitation::Excitation;
-use super::failure::IntegrationError;
+use crate::failure::IntegrationError;
 use crate::model::StateRef;
 
 /// Steps the exact solution through `ground` at `substeps` steps per record interval.

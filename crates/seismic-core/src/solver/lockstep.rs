@@ -18,10 +18,10 @@
 
 use super::analysis::{IntegrationStats, Recorder};
 use super::excitation::Excitation;
-use super::failure::{out_of_bounds, IntegrationError, DIVERGENCE_LIMIT};
-use super::newton::NewtonFailure;
-use super::rule::{AlphaFamily, IntegrationRule};
+use super::rule::{newmark_weights, AlphaFamily, IntegrationRule};
 use super::transient::DriverSettings;
+use crate::failure::NewtonFailure;
+use crate::failure::{out_of_bounds, IntegrationError, DIVERGENCE_LIMIT};
 use crate::lanes::{Mask, Real};
 use crate::model::{Packed, StateRef, TangentWeights};
 
@@ -257,20 +257,18 @@ struct Constants<T> {
     g1: T,
     /// The consistent tangent's weights.
     weights: TangentWeights,
-    /// Whether the residual is evaluated inside the step (αm or αf not 0), with the weights
-    /// `1 − αf`, `αf` of q and q̇ and `1 − αm`, `αm` of q̈ at the step's end and start.
-    weighted: bool,
-    f1: T,
-    f0: T,
-    m1: T,
-    m0: T,
+    /// The weights `1 − αf`, `αf` of q and q̇ and `1 − αm`, `αm` of q̈ at the step's end and
+    /// start, where the residual is evaluated inside the step ([`AlphaFamily::weighted`]).
+    f1: f64,
+    f0: f64,
+    m1: f64,
+    m0: f64,
 }
 
 impl<T: Real> Constants<T> {
     fn new(h: f64, rule: &AlphaFamily) -> Self {
         let (b, g) = (rule.beta, rule.gamma);
         let (am, af) = (rule.alpha_m, rule.alpha_f);
-        let weighted = am != 0.0 || af != 0.0;
         Self {
             step_s: h,
             h: T::splat(h),
@@ -280,16 +278,11 @@ impl<T: Real> Constants<T> {
             g0: T::splat(1.0 - g),
             g1: T::splat(g),
             // Newmark's own weights (the general driver's `Newmark` rule) where nothing is weighted.
-            weights: if weighted {
-                rule.weights(h)
-            } else {
-                TangentWeights { stiffness: 1.0, damping: g / (b * h), mass: 1.0 / (b * h * h) }
-            },
-            weighted,
-            f1: T::splat(1.0 - af),
-            f0: T::splat(af),
-            m1: T::splat(1.0 - am),
-            m0: T::splat(am),
+            weights: if rule.weighted() { rule.weights(h) } else { newmark_weights(b, g, h) },
+            f1: 1.0 - af,
+            f0: af,
+            m1: 1.0 - am,
+            m0: am,
         }
     }
 
@@ -298,7 +291,7 @@ impl<T: Real> Constants<T> {
     #[inline(always)]
     fn excitation(&self, rule: &AlphaFamily, a_g0: f64, a_g1: f64) -> f64 {
         let w = rule.excitation_weight();
-        if !self.weighted || w == 1.0 {
+        if w == 1.0 {
             a_g1
         } else {
             w * a_g1 + (1.0 - w) * a_g0
@@ -307,7 +300,7 @@ impl<T: Real> Constants<T> {
 }
 
 /// A rule of the Newmark family over a packed model with the driver's settings.
-struct Stepper<'m, T: Real, const N: usize, const LINEAR: bool> {
+struct Stepper<'m, T: Real, const N: usize, const LINEAR: bool, const WEIGHTED: bool> {
     model: &'m Packed<T, N>,
     rule: &'m AlphaFamily,
     settings: &'m DriverSettings,
@@ -339,7 +332,7 @@ fn fail<M: Mask>(mask: M, failed: &mut M, done: &mut M, record: &mut [Option<New
     }
 }
 
-impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
+impl<T: Real, const N: usize, const LINEAR: bool, const WEIGHTED: bool> Stepper<'_, T, N, LINEAR, WEIGHTED> {
     /// Newmark's `a1`, `v1` for trial end displacements `q1` over a step of `h` s, and the
     /// weighted evaluation state `x_{n+1−α} = (1−α) x_{n+1} + α x_n` where the rule has one.
     #[inline(always)]
@@ -348,11 +341,12 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
             st.a1[i] = (q1[i] - st.q0[i] - c.h * st.v0[i]) * c.c_q - c.c_a * st.a0[i];
             st.v1[i] = st.v0[i] + c.h * (c.g0 * st.a0[i] + c.g1 * st.a1[i]);
         }
-        if c.weighted {
+        if WEIGHTED {
+            let (f1, f0, m1, m0) = (T::splat(c.f1), T::splat(c.f0), T::splat(c.m1), T::splat(c.m0));
             for i in 0..N {
-                st.qe[i] = c.f1 * q1[i] + c.f0 * st.q0[i];
-                st.ve[i] = c.f1 * st.v1[i] + c.f0 * st.v0[i];
-                st.ae[i] = c.m1 * st.a1[i] + c.m0 * st.a0[i];
+                st.qe[i] = f1 * q1[i] + f0 * st.q0[i];
+                st.ve[i] = f1 * st.v1[i] + f0 * st.v0[i];
+                st.ae[i] = m1 * st.a1[i] + m0 * st.a0[i];
             }
         }
     }
@@ -371,7 +365,7 @@ impl<T: Real, const N: usize, const LINEAR: bool> Stepper<'_, T, N, LINEAR> {
         k: Option<&mut [[T; N]; N]>,
     ) {
         Self::kinematics(c, q1, st);
-        let s = if c.weighted {
+        let s = if WEIGHTED {
             StateRef { q: &st.qe[..], v: &st.ve[..], a: &st.ae[..] }
         } else {
             StateRef { q: &q1[..], v: &st.v1[..], a: &st.a1[..] }
@@ -578,15 +572,21 @@ fn step_either<T: Real, const N: usize, E: Excitation + ?Sized>(
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
     if model.is_linear() {
-        step_through::<T, N, E, true>(model, rule, settings, excitation, substeps, recorder)
+        match rule.weighted() {
+            false => step_through::<T, N, E, true, false>(model, rule, settings, excitation, substeps, recorder),
+            true => step_through::<T, N, E, true, true>(model, rule, settings, excitation, substeps, recorder),
+        }
     } else {
-        step_through::<T, N, E, false>(model, rule, settings, excitation, substeps, recorder)
+        match rule.weighted() {
+            false => step_through::<T, N, E, false, false>(model, rule, settings, excitation, substeps, recorder),
+            true => step_through::<T, N, E, false, true>(model, rule, settings, excitation, substeps, recorder),
+        }
     }
 }
 
 /// The step loop of [`integrate`], inlined into each of its copies; `LINEAR` as the model is.
 #[inline(always)]
-fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: bool>(
+fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: bool, const WEIGHTED: bool>(
     model: &Packed<T, N>,
     rule: &AlphaFamily,
     settings: &DriverSettings,
@@ -608,7 +608,7 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
     let mut stopped = singular;
     recorder.commit(0.0, a_g0, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
     let constants = Constants::new(h, rule);
-    let mut stepper = Stepper::<T, N, LINEAR> {
+    let mut stepper = Stepper::<T, N, LINEAR, WEIGHTED> {
         model,
         rule,
         settings,
@@ -720,9 +720,9 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
     /// Advances the lanes in `active` over `span`; returns the lanes that failed, with their
     /// errors in `self.failures`. One lane halves a failed step ([`Run::halve`]).
     #[inline(always)]
-    fn advance<T: Real, const N: usize, const L: bool>(
+    fn advance<T: Real, const N: usize, const L: bool, const W: bool>(
         &mut self,
-        stepper: &mut Stepper<'_, T, N, L>,
+        stepper: &mut Stepper<'_, T, N, L, W>,
         st: &mut State<T, N>,
         span: Span,
         active: T::Mask,
@@ -736,7 +736,8 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
         for i in 0..N {
             q1[i] = st.q0[i] + c.h * st.v0[i] + c.half_h2 * st.a0[i];
         }
-        let a_g = c.excitation(stepper.rule, span.a_g0, span.a_g1);
+        // Newmark's residual at the step's end; the others' inside it.
+        let a_g = if W { c.excitation(stepper.rule, span.a_g0, span.a_g1) } else { span.a_g1 };
         let (failed, iterations) = stepper.newton(&c, T::splat(a_g), st, &mut q1, active);
         let failed = failed & active;
         if !failed.some() {
@@ -766,9 +767,9 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
     /// `span` as two halves; the first half's failed lanes if any, else the second half's.
     /// Apart from [`Run::advance`], so that the step loop inlines `advance` without a recursion.
     #[inline(never)]
-    fn halve<T: Real, const N: usize, const L: bool>(
+    fn halve<T: Real, const N: usize, const L: bool, const W: bool>(
         &mut self,
-        stepper: &mut Stepper<'_, T, N, L>,
+        stepper: &mut Stepper<'_, T, N, L, W>,
         st: &mut State<T, N>,
         span: Span,
         active: T::Mask,

@@ -3,10 +3,12 @@
 
 use super::analysis::{IntegrationStats, Recorder};
 use super::excitation::Excitation;
-use super::failure::IntegrationError;
 use super::newton::NewtonSettings;
-use super::rule::{constant_acceleration_predictor, newmark_kinematics, AlphaFamily, IntegrationRule, StepState};
+use super::rule::{
+    constant_acceleration_predictor, newmark_kinematics, newmark_weights, AlphaFamily, IntegrationRule, StepState,
+};
 use super::transient::{self, DriverSettings};
+use crate::failure::IntegrationError;
 use crate::model::{Model, TangentWeights};
 
 /// Newmark parameters and the driver settings of each step.
@@ -86,8 +88,7 @@ impl IntegrationRule for Newmark {
     /// `∂r/∂q + γ/(β h) ∂r/∂q̇ + 1/(β h²) ∂r/∂q̈`.
     #[inline]
     fn weights(&self, h: f64) -> TangentWeights {
-        let (b, g) = (self.settings.beta, self.settings.gamma);
-        TangentWeights { stiffness: 1.0, damping: g / (b * h), mass: 1.0 / (b * h * h) }
+        newmark_weights(self.settings.beta, self.settings.gamma, h)
     }
 
     #[inline]

@@ -1,5 +1,6 @@
 //! Newton-Raphson for `r(x) = 0`; it knows nothing of the time integrator that poses the problem.
 
+use crate::failure::NewtonFailure;
 use nalgebra::DMatrix;
 
 use super::dense::solve_real_in_place;
@@ -60,17 +61,6 @@ impl NewtonSettings {
         let allowed = T::splat(self.tolerance) * T::select(size.greater(floor), size, floor);
         increment.at_most(allowed) | (increment * (residual / previous)).at_most(allowed)
     }
-}
-
-/// Why Newton stopped without converging.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum NewtonFailure {
-    /// The iteration limit was reached; the last increment norm is given.
-    NotConverged { iterations: usize, increment: f64 },
-    /// The tangent was singular at this iteration.
-    Singular { iteration: usize },
-    /// A residual or increment became NaN or infinite at this iteration.
-    NonFinite { iteration: usize },
 }
 
 /// Reusable buffers for [`solve`].

@@ -76,6 +76,13 @@ pub fn constant_acceleration_predictor(h: f64, st: &StepState, q1: &mut [f64]) {
     }
 }
 
+/// Newmark's tangent weights `∂r/∂q + γ/(β h) ∂r/∂q̇ + 1/(β h²) ∂r/∂q̈` for a step of `h` s
+/// (the residual at the step's end).
+#[inline]
+pub fn newmark_weights(beta: f64, gamma: f64, h: f64) -> TangentWeights {
+    TangentWeights { stiffness: 1.0, damping: gamma / (beta * h), mass: 1.0 / (beta * h * h) }
+}
+
 /// Newmark's kinematics: `a1 = (q1 − q0 − h v0)/(β h²) − (1/(2β) − 1) a0`,
 /// `v1 = v0 + h ((1 − γ) a0 + γ a1)`, written into `st`.
 #[inline]
@@ -146,6 +153,12 @@ impl IntegrationRule for AlphaFamily {
 }
 
 impl AlphaFamily {
+    /// True when the residual is evaluated inside the step (αm or αf not 0): HHT-α and
+    /// generalised-α; false for Newmark's members.
+    pub fn weighted(&self) -> bool {
+        self.alpha_m != 0.0 || self.alpha_f != 0.0
+    }
+
     /// The evaluation state `x_{n+1−α} = (1−α) x_{n+1} + α x_n` (αf for q and q̇, αm for q̈).
     fn weighted_state(&self, q1: &[f64], st: &mut StepState) {
         let (am, af) = (self.alpha_m, self.alpha_f);

@@ -7,9 +7,9 @@ use nalgebra::DMatrix;
 
 use super::analysis::{accelerations, check_interrupt, IntegrationStats, Recorder};
 use super::excitation::Excitation;
-use super::failure::{check_state, IntegrationError};
 use super::newton::{self, NewtonSettings, NewtonWork, NonlinearSystem};
 use super::rule::{IntegrationRule, StepState};
+use crate::failure::{check_state, IntegrationError};
 use crate::model::{Model, StateRef};
 
 /// Driver settings: the Newton settings of each step and how often a failed step may be halved.

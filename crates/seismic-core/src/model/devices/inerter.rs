@@ -179,15 +179,20 @@ impl Device for Inerter {
 /// How the inertance is given.
 #[derive(Debug, Clone, Copy)]
 enum Inertance {
+    /// The inertance b itself, kg.
     Kilograms(f64),
     /// β = b / M_eq, the target mode's equivalent mass at the floor.
     Ratio(f64),
 }
 
+/// An inerter request: its inertance, the floor of its second terminal, and the manual
+/// stiffness and damping, if given.
 #[derive(Debug, Clone, Copy)]
 pub struct Spec {
+    /// (k, N/m; c, N·s/m) under `tuning = "manual"`.
     manual: Option<(f64, f64)>,
     inertance: Inertance,
+    /// Floor of the inerter's second terminal (0: the ground).
     inerter_floor: usize,
 }
 

@@ -246,13 +246,17 @@ impl Device for LiquidColumn {
     }
 }
 
+/// A liquid-column request: the manual geometry and head loss, or the shape of a tuned
+/// column, with the liquid's density and the velocity its head loss is linearised at.
 #[derive(Debug, Clone, Copy)]
 pub struct Spec {
-    /// (L, B, A, ξ) under `tuning = "manual"`.
+    /// (L, m; B, m; A, m²; ξ, -) under `tuning = "manual"`.
     manual: Option<(f64, f64, f64, f64)>,
-    /// B / L of a tuned column.
+    /// B / L of a tuned column (-).
     horizontal_ratio: f64,
+    /// Liquid density, kg/m³.
     density_kg_m3: f64,
+    /// Velocity amplitude of the linearised head loss, m/s.
     linearisation_velocity_m_s: f64,
 }
 

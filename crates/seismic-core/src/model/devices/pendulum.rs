@@ -191,6 +191,7 @@ impl Device for Pendulum {
 /// A pendulum request: the manual length and damping, if given.
 #[derive(Debug, Clone, Copy)]
 pub struct Spec {
+    /// (R, m; c_d1, N·m·s) under `tuning = "manual"`.
     manual: Option<(f64, f64)>,
 }
 

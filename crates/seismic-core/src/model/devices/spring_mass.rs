@@ -124,6 +124,7 @@ impl Device for SpringMass {
 /// A spring-mass request: the manual stiffness and damping, if given.
 #[derive(Debug, Clone, Copy)]
 pub struct Spec {
+    /// (k, N/m; c, N·s/m) under `tuning = "manual"`.
     manual: Option<(f64, f64)>,
 }
 

@@ -1,6 +1,17 @@
-//! How an analysis fails: [`IntegrationError`], and the divergence bound a state is held to.
+//! How an analysis fails: [`IntegrationError`] (with Newton's [`NewtonFailure`]), and the
+//! divergence bound a state is held to. Below every other module of the analysis, so that the
+//! error types of the whole crate can carry it.
 
-use super::newton::NewtonFailure;
+/// Why Newton stopped without converging.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NewtonFailure {
+    /// The iteration limit was reached; the last increment norm is given.
+    NotConverged { iterations: usize, increment: f64 },
+    /// The tangent was singular at this iteration.
+    Singular { iteration: usize },
+    /// A residual or increment became NaN or infinite at this iteration.
+    NonFinite { iteration: usize },
+}
 
 /// An analysis that could not be completed, with the time at which it failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -24,7 +35,7 @@ pub enum IntegrationError {
     /// The reference integrator stopped.
     #[error("the reference integrator stopped at t = {time_s:.6} s: {message}")]
     Reference { time_s: f64, message: String },
-    /// The job was asked to stop ([`crate::interrupt`]).
+    /// The job was asked to stop (`crate::interrupt`).
     #[error("interrupted at t = {time_s:.6} s")]
     Interrupted { time_s: f64 },
 }
