@@ -214,7 +214,11 @@ fn hht_and_generalised_alpha_take_the_fixed_size_path_and_agree_with_the_general
     // + halvings. Which steps converge in one iteration is decided at the margin by rounding,
     // which differs between the paths (pivoted dense against condensed elimination), so the
     // two may halve a step or two apart; their peaks agree to the truncation error of a step.
-    let kobe = ground.scaled(3.0);
+    // (Shifted away from zero, as in the test of Newmark's counts below: a step at rest solves in
+    // no iteration.)
+    let kobe =
+        GroundMotion::new("shifted", ground.dt_s(), ground.samples_m_s2().iter().map(|a| 3.0 * a + 0.5).collect())
+            .unwrap();
     let model = &structures(&s, &[1.0], Equations::Nonlinear)[0];
     let n = app::substeps(model, kobe.dt_s(), None);
     for (_, rule) in rules {
