@@ -16,7 +16,6 @@ pub mod cli;
 
 use nalgebra::{DMatrix, DVector, Matrix4, SVector, Vector4};
 use ode_solvers::{Dop853, OutputType, System};
-use seismic::solver::Excitation as _;
 
 pub const G: f64 = 9.81;
 pub const M1: f64 = 3.035;
