@@ -560,8 +560,9 @@ fn integrate_avx512<T: Real, const N: usize, E: Excitation + ?Sized>(
     step_either(model, rule, settings, excitation, substeps, recorder)
 }
 
-/// [`step_through`] for a linear model or a nonlinear one: two loops, so that a linear one
-/// has no tangent code in it.
+/// [`step_through`] for a linear model or a nonlinear one, and a rule that evaluates at the
+/// step's end (Newmark) or inside it (HHT-α, generalised-α): four loops, so that a linear one
+/// has no tangent code in it and Newmark's no weighted state.
 #[inline(always)]
 fn step_either<T: Real, const N: usize, E: Excitation + ?Sized>(
     model: &Packed<T, N>,
