@@ -325,7 +325,7 @@ pub fn sweep_with(
     let scaled: Vec<(f64, Vec<GroundMotion>)> =
         scenario.sweep.scales.iter().map(|&s| (s, records.iter().map(|g| g.scaled(s)).collect())).collect();
     let evaluators: Vec<(f64, J1Evaluator)> =
-        scaled.iter().map(|(s, recs)| (*s, J1Evaluator::new(&bare, recs, a, scenario.storey_height_m))).collect();
+        scaled.iter().map(|(s, recs)| (*s, J1Evaluator::new(&bare, recs, a))).collect();
     let names: Vec<String> = scenario.records.iter().map(|r| r.name.clone()).collect();
     let sources: Vec<String> = scenario.records.iter().zip(records).map(|(spec, g)| row_source(spec, g)).collect();
     let selected: Vec<SweepPoint> =

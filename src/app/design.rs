@@ -45,7 +45,7 @@ pub(crate) fn design_inner(scenario: &Scenario, records: &[GroundMotion]) -> Res
     let designer =
         Designer::new(&scenario.building, &scenario.absorbers, a.gravity_m_s2, a.response_floor, &scenario.design)?;
     let bare = Structure::bare(&scenario.building, a.gravity_m_s2)?;
-    let evaluator = J1Evaluator::new(&bare, records, a, scenario.storey_height_m);
+    let evaluator = J1Evaluator::new(&bare, records, a);
     let j1 = |abs: &[Absorber]| evaluator.mean_j1(abs);
     let mut designs = Vec::new();
     let mut elapsed_s = Vec::new();
@@ -78,7 +78,7 @@ pub fn is_paper_case(scenario: &Scenario) -> bool {
     };
     b.mass().lumped().zip(paper.mass().lumped()).is_some_and(|(m, p)| close(m, p))
         && close(b.storey_stiffness_n_per_m(), paper.storey_stiffness_n_per_m())
-        && close(b.damping_ratios(), paper.damping_ratios())
+        && close(&b.damping_ratios(), &paper.damping_ratios())
         && scenario.absorbers.len() == 2
         && shape(0, "pendulum", 1, crate::scenario::PAPER_MASS_RATIOS[0])
         && shape(1, "spring-mass", 2, crate::scenario::PAPER_MASS_RATIOS[1])

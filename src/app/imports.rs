@@ -13,7 +13,10 @@ pub(super) use crate::design::{Design, DesignedAbsorber, Designer, Tuning};
 pub(super) use crate::design::{MassSpec, TuningName};
 pub(super) use crate::error::{Error, Result};
 pub(super) use crate::frf::FrequencyResponse;
-pub(super) use crate::metrics::{performance, EnergyRecorder, History, Layout, Peaks, Performance, ResponseRecorder};
+pub(super) use crate::metrics::{
+    performance, EnergyBalance, EnergyRecorder, History, Layout, Peaks, Performance, ResponseRecorder, StoreyLoops,
+    StoreyRecorder, StoreyResponse,
+};
 pub(super) use crate::model::LinearSystem;
 pub(super) use crate::model::{Absorber, Equations, Model, Structure};
 pub(super) use crate::record::{parse_record, GroundMotion};

@@ -28,7 +28,6 @@ pub struct J1Evaluator<'a> {
     bare: &'a Structure,
     records: &'a [GroundMotion],
     analysis: &'a AnalysisSettings,
-    storey_height_m: Option<f64>,
     /// The uncontrolled peaks by (record, step count), each behind its own lock.
     uncontrolled: Mutex<HashMap<(usize, usize), UncontrolledSlot>>,
 }
@@ -37,15 +36,9 @@ pub struct J1Evaluator<'a> {
 type UncontrolledSlot = Arc<Mutex<Option<Arc<Peaks>>>>;
 
 impl<'a> J1Evaluator<'a> {
-    /// An evaluator for the bare building `bare` (storeys `storey_height_m` high, where known)
-    /// under `records`.
-    pub fn new(
-        bare: &'a Structure,
-        records: &'a [GroundMotion],
-        analysis: &'a AnalysisSettings,
-        storey_height_m: Option<f64>,
-    ) -> Self {
-        Self { bare, records, analysis, storey_height_m, uncontrolled: Mutex::new(HashMap::new()) }
+    /// An evaluator for the bare building `bare` under `records`.
+    pub fn new(bare: &'a Structure, records: &'a [GroundMotion], analysis: &'a AnalysisSettings) -> Self {
+        Self { bare, records, analysis, uncontrolled: Mutex::new(HashMap::new()) }
     }
 
     /// Peaks of the bare building under record `i` at `n` steps per interval; an error when
@@ -103,7 +96,8 @@ impl<'a> J1Evaluator<'a> {
         warnings.extend(crate::plausibility::response_warnings(
             peaks,
             Some(uncontrolled),
-            self.storey_height_m,
+            self.bare.building().storey_heights_m(),
+            self.bare.has_history(),
             absorbers,
         ));
         let record = &self.records[i];

@@ -68,6 +68,12 @@ pub(crate) fn check_bands(scenario: &Scenario, records: &[GroundMotion]) -> Resu
 /// by its `scale_to` target or the suite's `[scaling]` (the factor used is the record's
 /// [`GroundMotion::scale`]).
 pub fn load_records(scenario: &Scenario) -> Result<Vec<GroundMotion>> {
+    if scenario.records.is_empty() {
+        return Err(Error::Scenario {
+            path: scenario.path.clone(),
+            message: "no [[records]]: give at least one ground motion".into(),
+        });
+    }
     let mut records: Vec<GroundMotion> = scenario.records.iter().map(load_record).collect::<Result<_>>()?;
     let periods_s: Vec<f64> = scenario.building.modes().omega_rad_s.iter().map(|w| std::f64::consts::TAU / w).collect();
     let damping = scenario.spectrum.damping;
@@ -98,6 +104,10 @@ pub fn load_records(scenario: &Scenario) -> Result<Vec<GroundMotion>> {
             });
         }
         records = records.iter().map(|g| g.scaled(factor)).collect();
+    }
+    let free_s = scenario.analysis.free_vibration_s;
+    if free_s > 0.0 {
+        records = records.iter().map(|g| g.with_free_vibration(free_s)).collect::<Result<_>>()?;
     }
     Ok(records)
 }

@@ -138,6 +138,16 @@ pub struct RecordResult {
     pub performance: Performance,
     /// Energy balance error of the controlled run (-).
     pub energy_balance_error: f64,
+    /// The controlled run's energy balance at its end.
+    pub energy: EnergyBalance,
+    /// Every storey's response with the absorbers, ground storey first.
+    pub storeys: Vec<StoreyResponse>,
+    /// Every storey's response of the bare building.
+    pub storeys_uncontrolled: Vec<StoreyResponse>,
+    /// Force-drift loops with the absorbers, at the record samples.
+    pub loops: StoreyLoops,
+    /// Force-drift loops of the bare building.
+    pub loops_uncontrolled: StoreyLoops,
     /// Controlled history at the record samples.
     pub history: History,
     /// Uncontrolled response-floor displacement at the record samples, m.
@@ -182,7 +192,7 @@ fn run_inner(
     let bare = Structure::bare(&scenario.building, a.gravity_m_s2)?;
     let designer =
         Designer::new(&scenario.building, &scenario.absorbers, a.gravity_m_s2, a.response_floor, &scenario.design)?;
-    let j1 = J1Evaluator::new(&bare, records, a, scenario.storey_height_m);
+    let j1 = J1Evaluator::new(&bare, records, a);
     let design = designer.design(&|i| scenario.absorbers[i].tuning, Some(&|abs: &[Absorber]| j1.mean_j1(abs)))?;
     let absorbers = design.absorbers;
     let structure = Structure::new(
@@ -222,10 +232,12 @@ fn run_inner(
 struct Pair {
     controlled: Peaks,
     history: History,
-    energy_balance_error: f64,
+    energy: EnergyBalance,
     stats: IntegrationStats,
     uncontrolled: Peaks,
     uncontrolled_history: History,
+    storeys: (Vec<StoreyResponse>, StoreyLoops),
+    storeys_uncontrolled: (Vec<StoreyResponse>, StoreyLoops),
 }
 
 fn analyse_pair(
@@ -235,24 +247,32 @@ fn analyse_pair(
     n: usize,
     a: &AnalysisSettings,
 ) -> Result<Pair> {
-    let mut unc = ResponseRecorder::new(Layout::of(bare, a.response_floor), bare.dof_count(), Some(n));
+    let mut unc = (
+        ResponseRecorder::new(Layout::of(bare, a.response_floor), bare.dof_count(), Some(n)),
+        StoreyRecorder::new(bare, Some(n)),
+    );
     simulate(bare, ground, n, a, &mut unc)?;
-    let (uncontrolled, uncontrolled_history) = unc.finish();
+    let (uncontrolled, uncontrolled_history) = unc.0.finish();
     nonzero_response(uncontrolled.response_m(), ground.name())?;
     let mut rec = (
-        ResponseRecorder::new(Layout::of(structure, a.response_floor), structure.dof_count(), Some(n)),
+        (
+            ResponseRecorder::new(Layout::of(structure, a.response_floor), structure.dof_count(), Some(n)),
+            StoreyRecorder::new(structure, Some(n)),
+        ),
         EnergyRecorder::new(structure),
     );
     let stats = simulate(structure, ground, n, a, &mut rec)?;
-    let (response, energy) = rec;
+    let ((response, storeys), energy) = rec;
     let (controlled, history) = response.finish();
     Ok(Pair {
         controlled,
         history,
-        energy_balance_error: energy.balance_error(),
+        energy: energy.balance(),
         stats,
         uncontrolled,
         uncontrolled_history,
+        storeys: storeys.finish(),
+        storeys_uncontrolled: unc.1.finish(),
     })
 }
 
@@ -290,10 +310,11 @@ fn run_record(
     warnings.extend(crate::plausibility::response_warnings(
         &p.controlled,
         Some(&p.uncontrolled),
-        scenario.storey_height_m,
+        scenario.building.storey_heights_m(),
+        scenario.building.hysteresis().is_some(),
         structure.absorbers(),
     ));
-    warnings.extend(crate::plausibility::run_warnings(ground, a.step_s, step_s, p.energy_balance_error));
+    warnings.extend(crate::plausibility::run_warnings(ground, a.step_s, step_s, p.energy.error));
     Ok(RecordResult {
         name: spec.name.clone(),
         title: spec.title(),
@@ -307,7 +328,12 @@ fn run_record(
         performance: performance(&p.controlled, &p.uncontrolled),
         controlled: p.controlled,
         uncontrolled: p.uncontrolled,
-        energy_balance_error: p.energy_balance_error,
+        energy_balance_error: p.energy.error,
+        energy: p.energy,
+        storeys: p.storeys.0,
+        loops: p.storeys.1,
+        storeys_uncontrolled: p.storeys_uncontrolled.0,
+        loops_uncontrolled: p.storeys_uncontrolled.1,
         uncontrolled_response_m: (0..p.uncontrolled_history.time_s.len())
             .map(|i| p.uncontrolled_history.value(i, r))
             .collect(),

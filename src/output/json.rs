@@ -5,6 +5,7 @@ use serde::Serialize;
 use crate::app::{statistics, Ensemble, RecordResult, RunReport, Statistics};
 use crate::design::DesignedAbsorber;
 use crate::error::{Error, Result};
+use crate::metrics::StoreyResponse;
 use crate::model::Equations;
 use crate::scenario::IntegratorName;
 
@@ -96,12 +97,58 @@ struct RecordOut<'a> {
     #[serde(flatten)]
     strokes: serde_json::Map<String, serde_json::Value>,
     energy_balance_error: f64,
+    /// The controlled run's energy balance at its end, J.
+    energy: EnergyOut,
+    /// Every storey with the absorbers, ground storey first.
+    storeys: Vec<StoreyOut>,
+    /// Every storey of the bare building.
+    storeys_uncontrolled: Vec<StoreyOut>,
     j1_error_estimate: Option<f64>,
     warnings: &'a [String],
     steps: usize,
     newton_iterations: usize,
     retried_steps: usize,
     elapsed_s: f64,
+}
+
+/// One storey's response (`null` where a measure does not apply: a drift ratio without
+/// heights, a ductility of a linear storey).
+#[derive(Serialize)]
+struct StoreyOut {
+    storey: usize,
+    peak_drift_m: f64,
+    peak_drift_ratio: Option<f64>,
+    ductility: Option<f64>,
+    residual_drift_m: f64,
+    peak_shear_n: f64,
+    hysteretic_energy_j: f64,
+}
+
+fn storeys_out(storeys: &[StoreyResponse]) -> Vec<StoreyOut> {
+    storeys
+        .iter()
+        .map(|s| StoreyOut {
+            storey: s.storey,
+            peak_drift_m: s.peak_drift_m,
+            peak_drift_ratio: s.peak_drift_ratio,
+            ductility: s.ductility,
+            residual_drift_m: s.residual_drift_m,
+            peak_shear_n: s.peak_shear_n,
+            hysteretic_energy_j: s.hysteretic_energy_j,
+        })
+        .collect()
+}
+
+/// The energy balance: input = kinetic + potential + damped + hysteretic (J), and the
+/// largest closing error over the run as a fraction of the largest energy.
+#[derive(Serialize)]
+struct EnergyOut {
+    input_j: f64,
+    kinetic_j: f64,
+    potential_j: f64,
+    damped_j: f64,
+    hysteretic_j: f64,
+    closing_error: f64,
 }
 
 /// Serialises the run summary (pretty JSON, SI units in every key).
@@ -184,6 +231,16 @@ fn record_out(r: &RecordResult) -> RecordOut<'_> {
         peak_drift_uncontrolled_m: r.uncontrolled.max_drift_m(),
         strokes: r.controlled.stroke_maxima().into_iter().map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect(),
         energy_balance_error: r.energy_balance_error,
+        energy: EnergyOut {
+            input_j: r.energy.input_j,
+            kinetic_j: r.energy.kinetic_j,
+            potential_j: r.energy.potential_j,
+            damped_j: r.energy.damped_j,
+            hysteretic_j: r.energy.hysteretic_j,
+            closing_error: r.energy.error,
+        },
+        storeys: storeys_out(&r.storeys),
+        storeys_uncontrolled: storeys_out(&r.storeys_uncontrolled),
         j1_error_estimate: r.j1_error_estimate,
         warnings: &r.warnings,
         steps: r.stats.steps,

@@ -62,6 +62,7 @@ pub(crate) struct RawAnalysis {
     pub(crate) accuracy: Option<f64>,
     pub(crate) error_estimate: Option<bool>,
     pub(crate) max_steps: Option<f64>,
+    pub(crate) free_vibration_s: Option<f64>,
 }
 
 impl Default for RawAnalysis {
@@ -112,6 +113,8 @@ pub struct AnalysisSettings {
     pub error_estimate: bool,
     /// Most analysis steps one command may take in all.
     pub max_steps: f64,
+    /// Seconds of zero ground motion run after each record (the residual drift settles), s.
+    pub free_vibration_s: f64,
 }
 
 pub(crate) fn analysis(a: RawAnalysis, floors: usize) -> std::result::Result<AnalysisSettings, String> {
@@ -173,6 +176,10 @@ pub(crate) fn analysis(a: RawAnalysis, floors: usize) -> std::result::Result<Ana
         EquationsName::Linear => Equations::Linear,
     };
     let (alpha, rho_inf) = rule_parameters(&a)?;
+    let free_vibration_s = a.free_vibration_s.unwrap_or(0.0);
+    if !(free_vibration_s.is_finite() && free_vibration_s >= 0.0) {
+        return Err(format!("free_vibration_s = {} must be zero or positive", crate::numbers::show(free_vibration_s)));
+    }
     Ok(AnalysisSettings {
         integrator: a.integrator,
         alpha,
@@ -186,6 +193,7 @@ pub(crate) fn analysis(a: RawAnalysis, floors: usize) -> std::result::Result<Ana
         accuracy,
         error_estimate: a.error_estimate.unwrap_or(true),
         max_steps,
+        free_vibration_s,
     })
 }
 

@@ -10,7 +10,10 @@ pub(super) use crate::design::optim::GaSettings;
 pub(super) use crate::design::{AbsorberSpec, Band, DesignSettings, MassSpec, TuningName, DEFAULT_METHODS};
 pub(super) use crate::error::Error;
 pub(super) use crate::model::spec::Keys;
-pub(super) use crate::model::{column_storey_stiffness, devices, Building, Equations, STANDARD_GRAVITY_M_S2};
+pub(super) use crate::model::storeys::{DEFAULT_BETA, DEFAULT_EXPONENT, DEFAULT_GAMMA};
+pub(super) use crate::model::{
+    column_storey_stiffness, devices, Building, Equations, GravityLoad, HysteresisModel, STANDARD_GRAVITY_M_S2,
+};
 pub(super) use crate::record::{AccelerationUnits, ReadOptions, RecordFormat};
 pub(super) use crate::solver::dopri::DopriSettings;
 pub(super) use crate::solver::{NewmarkSettings, NewtonSettings};

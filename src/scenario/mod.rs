@@ -17,6 +17,7 @@ mod building;
 mod checks;
 mod design;
 mod identify;
+mod pushover;
 mod records;
 mod spectrum;
 mod sweep;
@@ -32,6 +33,7 @@ pub use checks::{
 };
 pub use design::*;
 use identify::*;
+pub use pushover::*;
 pub use records::*;
 pub use spectrum::*;
 pub use sweep::*;
@@ -44,6 +46,7 @@ struct RawScenario {
     building: RawBuilding,
     #[serde(default)]
     absorbers: Vec<toml::Table>,
+    #[serde(default)]
     records: Vec<RawRecord>,
     #[serde(default)]
     analysis: RawAnalysis,
@@ -53,6 +56,7 @@ struct RawScenario {
     spectrum: Option<RawSpectrum>,
     scaling: Option<RawScaling>,
     identify: Option<RawIdentify>,
+    pushover: Option<RawPushover>,
 }
 
 /// A scenario, validated.
@@ -86,9 +90,8 @@ pub struct Scenario {
     pub identify: crate::identify::Settings,
     /// Folders of `files = ...` record suites (no output may go there).
     pub record_folders: Vec<PathBuf>,
-    /// Storey height, m, where the building is given by its columns (their length): the drift
-    /// ratio's denominator for the plausibility warnings; None for storey stiffnesses.
-    pub storey_height_m: Option<f64>,
+    /// `[pushover]`: the static pushover's settings.
+    pub pushover: PushoverSettings,
 }
 
 impl Scenario {
@@ -116,7 +119,7 @@ impl Scenario {
         let raw: RawScenario = toml::from_str(text).map_err(|e| scenario_error(path, toml_message(text, &e)))?;
         let fail = |m: String| scenario_error(path, m);
         check_name("name", &raw.name).map_err(fail)?;
-        let (building, storey_height_m) = building(raw.building).map_err(|m| fail(format!("[building] {m}")))?;
+        let building = building(raw.building).map_err(|m| fail(format!("[building] {m}")))?;
         let floors = building.storey_count();
         if floors > MAX_FLOORS {
             return Err(fail(format!("[building] {floors} floors, above the limit of {MAX_FLOORS}")));
@@ -136,9 +139,6 @@ impl Scenario {
                     .map_err(|m| fail(format!("[[absorbers]] #{}: {m}", i + 1)))
             })
             .collect::<Result<Vec<_>>>()?;
-        if raw.records.is_empty() {
-            return Err(fail("no [[records]]: give at least one ground motion".into()));
-        }
         if raw.records.len() > MAX_RECORDS {
             return Err(fail(format!("[[records]]: {} records, above the limit of {MAX_RECORDS}", raw.records.len())));
         }
@@ -174,6 +174,15 @@ impl Scenario {
             let m = "[analysis] integrator = \"exact\" solves linear models only: set equations = \"linear\" or use \"newmark\"";
             return Err(fail(m.into()));
         }
+        if building.hysteresis().is_some()
+            && matches!(analysis.integrator, IntegratorName::Exact | IntegratorName::Dopri)
+        {
+            return Err(fail(format!(
+                "[analysis] integrator = {:?} steps linear storeys only: [building.hysteresis] needs \"newmark\", \"hht\" or \"generalized-alpha\"",
+                analysis.integrator.label()
+            )));
+        }
+        let pushover = pushover_settings(raw.pushover).map_err(|m| fail(format!("[pushover] {m}")))?;
         let (design, report) = design(raw.design).map_err(|m| fail(format!("[design] {m}")))?;
         let by_ratio = absorbers.iter().filter(|a| matches!(a.mass, MassSpec::Ratio(_))).count();
         let curves = 2 + report.methods.len() + by_ratio * 2 * report.family_multipliers.len();
@@ -208,7 +217,7 @@ impl Scenario {
             suite_scaling,
             identify,
             record_folders,
-            storey_height_m,
+            pushover,
         })
     }
 }

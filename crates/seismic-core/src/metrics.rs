@@ -1,6 +1,11 @@
 //! Response measures: recorders that see each committed step, J1 and its companions.
 
+mod storeys;
+
+pub use storeys::{StoreyLoops, StoreyRecorder, StoreyResponse};
+
 use crate::lanes::Real;
+use crate::model::storeys::StoreyState;
 use crate::model::{Absorber, Attachment, Device, Model, StateRef, StrokeMeasure, Structure};
 use crate::solver::Recorder;
 
@@ -283,10 +288,15 @@ impl<T: Real> Recorder<T> for LanePeaks<T> {
     }
 }
 
-/// Integrates the energy balance `E_in = T + V + E_d` along the committed steps (trapezoid rule).
+/// Integrates the energy balance `E_in = T + V + E_d + W` along the committed steps (trapezoid
+/// rule): input, kinetic, potential (springs, P-Delta, pendulum gravity), damped, and the work
+/// of the yielding storeys' forces.
 pub struct EnergyRecorder<'m, M> {
     model: &'m M,
     b: Vec<f64>,
+    /// The yielding storeys' work so far, J.
+    storey_work_j: f64,
+    balance: EnergyBalance,
     last: Option<(f64, f64, f64)>,
     input_j: f64,
     dissipated_j: f64,
@@ -300,6 +310,8 @@ impl<'m, M: Model> EnergyRecorder<'m, M> {
         Self {
             model,
             b: vec![0.0; model.dof_count()],
+            storey_work_j: 0.0,
+            balance: EnergyBalance::default(),
             last: None,
             input_j: 0.0,
             dissipated_j: 0.0,
@@ -316,9 +328,38 @@ impl<'m, M: Model> EnergyRecorder<'m, M> {
             0.0
         }
     }
+
+    /// The terms of the balance at the last committed step.
+    pub fn balance(&self) -> EnergyBalance {
+        EnergyBalance { error: self.balance_error(), ..self.balance }
+    }
+}
+
+/// The energy balance at the end of a run, relative to the ground: input = kinetic +
+/// potential + damped + hysteretic, J; `error` the largest closing error over the run, as a
+/// fraction of the largest energy.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EnergyBalance {
+    /// Work of the ground motion, J.
+    pub input_j: f64,
+    /// Kinetic energy, J.
+    pub kinetic_j: f64,
+    /// Potential energy of the linear springs, P-Delta's (negative) and the pendulums' gravity, J.
+    pub potential_j: f64,
+    /// Energy dissipated in the dampers (viscous), J.
+    pub damped_j: f64,
+    /// Work of the yielding storeys' forces, J (0 for linear storeys, whose strain energy is
+    /// potential).
+    pub hysteretic_j: f64,
+    /// Largest |input − the rest| over the largest energy, -.
+    pub error: f64,
 }
 
 impl<M: Model> Recorder for EnergyRecorder<'_, M> {
+    fn commit_storeys(&mut self, storeys: &[StoreyState]) {
+        self.storey_work_j = storeys.iter().map(|s| s.work_j).sum();
+    }
+
     fn commit(&mut self, t_s: f64, a_g: f64, s: StateRef) {
         let e = self.model.energies(s.q, s.v, &mut self.b);
         let input_power: f64 = -a_g * s.v.iter().zip(&self.b).map(|(v, b)| v * b).sum::<f64>();
@@ -329,7 +370,15 @@ impl<M: Model> Recorder for EnergyRecorder<'_, M> {
             self.dissipated_j += 0.5 * h * (d0 + dissipation);
         }
         self.last = Some((t_s, input_power, dissipation));
-        let stored = e.kinetic_j + e.potential_j;
+        let stored = e.kinetic_j + e.potential_j + self.storey_work_j;
+        self.balance = EnergyBalance {
+            input_j: self.input_j,
+            kinetic_j: e.kinetic_j,
+            potential_j: e.potential_j,
+            damped_j: self.dissipated_j,
+            hysteretic_j: self.storey_work_j,
+            error: 0.0,
+        };
         self.max_error_j = self.max_error_j.max((self.input_j - stored - self.dissipated_j).abs());
         self.max_scale_j = self.max_scale_j.max(self.input_j.abs()).max(stored + self.dissipated_j);
     }

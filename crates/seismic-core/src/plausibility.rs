@@ -14,12 +14,15 @@ pub const MAX_ENERGY_BALANCE_ERROR: f64 = 1e-3;
 /// at rest (-).
 pub const MAX_END_FRACTION: f64 = 0.05;
 
-/// Warnings on a response: devices past their range (each says its own: a pendulum past 90°), drift past the elastic range
-/// (with and, where given, without the absorbers; `storey_height_m` where known).
+/// Warnings on a response: devices past their range (each says its own: a pendulum past 90°),
+/// and, for linear storeys of heights `storey_heights_m` (m, where known), drift past the
+/// elastic range (with and, where given, without the absorbers). Yielding storeys
+/// (`yielding`) model what lies past it.
 pub fn response_warnings(
     controlled: &Peaks,
     uncontrolled: Option<&Peaks>,
-    storey_height_m: Option<f64>,
+    storey_heights_m: Option<&[f64]>,
+    yielding: bool,
     absorbers: &[Absorber],
 ) -> Vec<String> {
     let mut out = Vec::new();
@@ -29,17 +32,24 @@ pub fn response_warnings(
             out.push(format!("the {} ([[absorbers]] #{}) {w}", device.kind(), k + 1));
         }
     }
-    if let Some(h) = storey_height_m {
-        let peaks = std::iter::once(("with", controlled)).chain(uncontrolled.map(|u| ("without", u)));
-        for (label, p) in peaks {
-            let ratio = p.max_drift_m() / h;
-            if ratio > MAX_ELASTIC_DRIFT_RATIO {
-                out.push(format!(
-                    "the largest inter-storey drift {label} the absorbers is {:.1} % of the {h} m storey, beyond {:.1} %: the elastic-column model no longer holds",
-                    100.0 * ratio,
-                    100.0 * MAX_ELASTIC_DRIFT_RATIO
-                ));
-            }
+    let Some(heights) = storey_heights_m.filter(|_| !yielding) else { return out };
+    let peaks = std::iter::once(("with", controlled)).chain(uncontrolled.map(|u| ("without", u)));
+    for (label, p) in peaks {
+        let (storey, ratio) = p
+            .drift_m
+            .iter()
+            .zip(heights)
+            .map(|(d, h)| d / h)
+            .enumerate()
+            .fold((0, 0.0), |best, (i, r)| if r > best.1 { (i, r) } else { best });
+        if ratio > MAX_ELASTIC_DRIFT_RATIO {
+            out.push(format!(
+                "the largest inter-storey drift ratio {label} the absorbers is {:.1} % (storey {}, {} m high), beyond {:.1} %: the elastic-column model no longer holds",
+                100.0 * ratio,
+                storey + 1,
+                heights[storey],
+                100.0 * MAX_ELASTIC_DRIFT_RATIO
+            ));
         }
     }
     out

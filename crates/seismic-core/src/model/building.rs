@@ -1,10 +1,12 @@
 //! The shear building: its floors' mass (lumped, or any symmetric positive-definite matrix),
-//! storey springs, classical modal damping.
+//! storey springs (linear, or yielding by a [`StoreyLaw`]), P-Delta, and classical modal or
+//! Rayleigh damping.
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use super::mass::FloorMass;
-use crate::error::{Error, Result};
+use super::storeys::{Bilinear, BoucWen, StoreyLaw};
+use crate::error::{Error, Invalid, Result};
 
 /// Storey stiffness (N/m) of `count` identical columns fixed at both ends (paper Eqs. 1-2):
 /// `count · 12 E I / l³`, with `modulus_pa` in Pa, `inertia_m4` in m⁴, `length_m` in m.
@@ -17,7 +19,54 @@ pub fn column_storey_stiffness(count: u32, modulus_pa: f64, inertia_m4: f64, len
 pub struct Building {
     mass: FloorMass,
     storey_stiffness_n_per_m: Vec<f64>,
-    damping_ratios: Vec<f64>,
+    damping: Damping,
+    /// Storey heights, m (drift ratios, P-Delta), where given.
+    storey_heights_m: Option<Vec<f64>>,
+    /// Yielding storeys, one law per storey; None: linear storeys.
+    hysteresis: Option<Vec<StoreyLaw>>,
+    /// Where P-Delta acts, the storeys' gravity loads.
+    p_delta: Option<GravityLoad>,
+}
+
+/// The bare building's damping.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Damping {
+    /// Classical modal damping, one ratio (-) per mode.
+    Modal(Vec<f64>),
+    /// Rayleigh damping `C = a0 M + a1 K0` fitted to ratio `ratios[i]` (-) in mode `modes[i]`
+    /// (1-based) of the initial stiffness `K0` (no P-Delta, no absorbers).
+    Rayleigh {
+        /// The two modes fitted, 1-based, different.
+        modes: [usize; 2],
+        /// Their damping ratios, -.
+        ratios: [f64; 2],
+    },
+}
+
+/// The storeys' gravity loads `P_i` for P-Delta (each storey gains the geometric stiffness
+/// `-P_i / h_i`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum GravityLoad {
+    /// `P_i = g ×` the mass of floor `i` and every floor above it, absorbers included.
+    FromMasses,
+    /// Given per storey, N (e.g. FEMA P695's 1.05 D + 0.25 L).
+    Given(Vec<f64>),
+}
+
+/// The hysteresis law every storey follows, without its per-storey strengths.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HysteresisModel {
+    /// Bilinear with kinematic hardening (OpenSees `Steel01`).
+    Bilinear,
+    /// Bouc-Wen (OpenSees `BoucWen`, `A = 1`, no degradation) with exponent `n`, `β`, `γ`.
+    BoucWen {
+        /// Exponent `n`.
+        exponent: f64,
+        /// `β`.
+        beta: f64,
+        /// `γ`.
+        gamma: f64,
+    },
 }
 
 /// Natural frequencies (rad/s, ascending) and mass-normalised mode shapes (columns).
@@ -49,7 +98,14 @@ impl Building {
             k > 0.0 && k <= MAX_STOREY_STIFFNESS_N_PER_M
         })?;
         check_all(&damping_ratios, "damping ratio", "", |z| (0.0..1.0).contains(&z))?;
-        Ok(Self { mass: FloorMass::Lumped(masses_kg), storey_stiffness_n_per_m, damping_ratios })
+        Ok(Self {
+            mass: FloorMass::Lumped(masses_kg),
+            storey_stiffness_n_per_m,
+            damping: Damping::Modal(damping_ratios),
+            storey_heights_m: None,
+            hysteresis: None,
+            p_delta: None,
+        })
     }
 
     /// A building whose floors' mass is the symmetric positive-definite matrix `mass_kg`
@@ -96,7 +152,164 @@ impl Building {
     pub fn with_damping_ratios(&self, damping_ratios: Vec<f64>) -> Result<Self> {
         check_lengths("damping ratios", damping_ratios.len(), self.storey_count())?;
         check_all(&damping_ratios, "damping ratio", "", |z| (0.0..1.0).contains(&z))?;
-        Ok(Self { damping_ratios, ..self.clone() })
+        Ok(Self { damping: Damping::Modal(damping_ratios), ..self.clone() })
+    }
+
+    /// The same building with Rayleigh damping fitted to `ratios` (-) in `modes` (1-based,
+    /// different, at most the storey count).
+    pub fn with_rayleigh(&self, modes: [usize; 2], ratios: [f64; 2]) -> std::result::Result<Self, Invalid> {
+        let n = self.storey_count();
+        if let Some(m) = modes.iter().find(|&&m| m == 0 || m > n) {
+            return Err(Invalid::key(
+                "rayleigh",
+                format!("rayleigh mode {m} is out of range: the building has {n} modes"),
+            ));
+        }
+        if modes[0] == modes[1] {
+            return Err(Invalid::key("rayleigh", format!("rayleigh modes must differ (both are {})", modes[0])));
+        }
+        if let Some(z) = ratios.iter().find(|z| !(z.is_finite() && (0.0..1.0).contains(*z))) {
+            return Err(Invalid::key(
+                "rayleigh",
+                format!("rayleigh ratio {} must be in [0, 1)", crate::numbers::show(*z)),
+            ));
+        }
+        let b = Self { damping: Damping::Rayleigh { modes, ratios }, ..self.clone() };
+        if let Some((mode, z)) = b.damping_ratios().iter().enumerate().find(|(_, z)| !(**z < 1.0)) {
+            return Err(Invalid::key(
+                "rayleigh",
+                format!("rayleigh damping makes mode {} overdamped (ratio {})", mode + 1, crate::numbers::show(*z)),
+            ));
+        }
+        Ok(b)
+    }
+
+    /// The same building with storey heights `heights_m` (m, one per storey, from the ground up).
+    pub fn with_storey_heights(&self, heights_m: Vec<f64>) -> std::result::Result<Self, Invalid> {
+        if heights_m.len() != self.storey_count() {
+            return Err(Invalid::key(
+                "storey_height_m",
+                format!("storey_height_m has {} values for {} storeys", heights_m.len(), self.storey_count()),
+            ));
+        }
+        for h in &heights_m {
+            crate::model::spec::key_positive("storey_height_m", *h)?;
+        }
+        Ok(Self { storey_heights_m: Some(heights_m), ..self.clone() })
+    }
+
+    /// The same building with P-Delta under gravity loads `load`; needs the storey heights.
+    pub fn with_p_delta(&self, load: GravityLoad) -> std::result::Result<Self, Invalid> {
+        if self.storey_heights_m.is_none() {
+            return Err(Invalid::key("p_delta", "p_delta needs storey_height_m (P-Delta acts through P / h)"));
+        }
+        if let GravityLoad::Given(p) = &load {
+            if p.len() != self.storey_count() {
+                return Err(Invalid::key(
+                    "gravity_load_n",
+                    format!("gravity_load_n has {} values for {} storeys", p.len(), self.storey_count()),
+                ));
+            }
+            for v in p {
+                crate::model::spec::key_non_negative("gravity_load_n", *v)?;
+            }
+        }
+        Ok(Self { p_delta: Some(load), ..self.clone() })
+    }
+
+    /// The same building with yielding storeys: `model` in every storey, with strength
+    /// `yield_force_n[i]` (N) and post-yield ratio `post_yield_ratio[i]` (-) in storey `i + 1`
+    /// and its elastic stiffness.
+    pub fn with_hysteresis(
+        &self,
+        model: HysteresisModel,
+        yield_force_n: &[f64],
+        post_yield_ratio: &[f64],
+    ) -> std::result::Result<Self, Invalid> {
+        let n = self.storey_count();
+        for (key, values) in [("yield_force_n", yield_force_n), ("post_yield_ratio", post_yield_ratio)] {
+            if values.len() != n {
+                return Err(Invalid::key(key, format!("{key} has {} values for {n} storeys", values.len())));
+            }
+        }
+        let laws = (0..n)
+            .map(|i| {
+                let (k, f_y, r) = (self.storey_stiffness_n_per_m[i], yield_force_n[i], post_yield_ratio[i]);
+                let law = match model {
+                    HysteresisModel::Bilinear => {
+                        StoreyLaw::Bilinear(Bilinear { stiffness_n_per_m: k, yield_force_n: f_y, post_yield_ratio: r })
+                    }
+                    HysteresisModel::BoucWen { exponent, beta, gamma } => StoreyLaw::BoucWen(BoucWen {
+                        stiffness_n_per_m: k,
+                        yield_force_n: f_y,
+                        alpha: r,
+                        exponent,
+                        beta,
+                        gamma,
+                    }),
+                };
+                law.validate().map_err(|e| Invalid { message: format!("storey {}: {}", i + 1, e.message), ..e })?;
+                Ok(law)
+            })
+            .collect::<std::result::Result<_, Invalid>>()?;
+        Ok(Self { hysteresis: Some(laws), ..self.clone() })
+    }
+
+    /// The yielding storeys' laws, ground storey first; None for linear storeys.
+    pub fn hysteresis(&self) -> Option<&[StoreyLaw]> {
+        self.hysteresis.as_deref()
+    }
+
+    /// Storey heights, m, ground storey first, where given.
+    pub fn storey_heights_m(&self) -> Option<&[f64]> {
+        self.storey_heights_m.as_deref()
+    }
+
+    /// Total height, m, where the storey heights are given.
+    pub fn height_m(&self) -> Option<f64> {
+        self.storey_heights_m.as_ref().map(|h| h.iter().sum())
+    }
+
+    /// The P-Delta gravity loads, where P-Delta acts.
+    pub fn p_delta(&self) -> Option<&GravityLoad> {
+        self.p_delta.as_ref()
+    }
+
+    /// The damping as given.
+    pub fn damping(&self) -> &Damping {
+        &self.damping
+    }
+
+    /// Each storey's gravity load `P_i` (N, ground storey first) with `extra_kg[j]` more mass
+    /// on floor `j + 1` (the absorbers'), under gravity `gravity_m_s2`; None without P-Delta.
+    pub fn gravity_loads_n(&self, extra_kg: &[f64], gravity_m_s2: f64) -> Option<Vec<f64>> {
+        Some(match self.p_delta.as_ref()? {
+            GravityLoad::Given(p) => p.clone(),
+            GravityLoad::FromMasses => {
+                let floor: Vec<f64> = self.mass.influence().iter().zip(extra_kg).map(|(m, e)| m + e).collect();
+                (0..floor.len()).map(|i| gravity_m_s2 * floor[i..].iter().sum::<f64>()).collect()
+            }
+        })
+    }
+
+    /// The geometric stiffness of P-Delta, `-P_i / h_i` per storey (N/m, ground storey
+    /// first), with `extra_kg` absorber mass per floor; zero without P-Delta. Fails, naming the
+    /// storey, where a storey's initial stiffness `k_i - P_i / h_i` is not positive.
+    pub fn geometric_stiffness_n_per_m(&self, extra_kg: &[f64], gravity_m_s2: f64) -> Result<Vec<f64>> {
+        let n = self.storey_count();
+        let (Some(p), Some(h)) = (self.gravity_loads_n(extra_kg, gravity_m_s2), &self.storey_heights_m) else {
+            return Ok(vec![0.0; n]);
+        };
+        let kg: Vec<f64> = p.iter().zip(h).map(|(p, h)| -p / h).collect();
+        if let Some(i) = (0..n).find(|&i| !(self.storey_stiffness_n_per_m[i] + kg[i] > 0.0)) {
+            return Err(Error::Model(format!(
+                "p_delta: storey {} has P / h = {} N/m, at least its stiffness {} N/m: its initial stiffness is not positive",
+                i + 1,
+                crate::numbers::show(-kg[i]),
+                crate::numbers::show(self.storey_stiffness_n_per_m[i])
+            )));
+        }
+        Ok(kg)
     }
 
     /// Number of storeys (floors above the ground).
@@ -114,9 +327,26 @@ impl Building {
         &self.storey_stiffness_n_per_m
     }
 
-    /// Modal damping ratios of the bare building, mode 1 first.
-    pub fn damping_ratios(&self) -> &[f64] {
-        &self.damping_ratios
+    /// Modal damping ratios of the bare building, mode 1 first (for Rayleigh damping,
+    /// `a0 / (2 ω_r) + a1 ω_r / 2` in each mode `r`).
+    pub fn damping_ratios(&self) -> Vec<f64> {
+        match &self.damping {
+            Damping::Modal(z) => z.clone(),
+            Damping::Rayleigh { .. } => {
+                let (a0, a1) = self.rayleigh_coefficients().expect("Rayleigh damping");
+                self.modes().omega_rad_s.iter().map(|w| a0 / (2.0 * w) + a1 * w / 2.0).collect()
+            }
+        }
+    }
+
+    /// Rayleigh's `a0` (1/s) and `a1` (s): `a0 = 2 ω_i ω_j (ζ_i ω_j - ζ_j ω_i) / (ω_j² - ω_i²)`,
+    /// `a1 = 2 (ζ_j ω_j - ζ_i ω_i) / (ω_j² - ω_i²)`; None for modal damping.
+    pub fn rayleigh_coefficients(&self) -> Option<(f64, f64)> {
+        let Damping::Rayleigh { modes: [i, j], ratios: [zi, zj] } = self.damping else { return None };
+        let omega = self.modes().omega_rad_s;
+        let (wi, wj) = (omega[i - 1], omega[j - 1]);
+        let d = wj * wj - wi * wi;
+        Some((2.0 * wi * wj * (zi * wj - zj * wi) / d, 2.0 * (zj * wj - zi * wi) / d))
     }
 
     /// The mass matrix (kg).
@@ -124,25 +354,20 @@ impl Building {
         self.mass.matrix()
     }
 
-    /// Tridiagonal storey stiffness matrix `K_s` (N/m).
+    /// Tridiagonal storey stiffness matrix `K_s` (N/m): the elastic (initial) stiffness.
     pub fn stiffness_matrix(&self) -> DMatrix<f64> {
-        let n = self.storey_count();
-        let k = &self.storey_stiffness_n_per_m;
-        let mut m = DMatrix::zeros(n, n);
-        for i in 0..n {
-            m[(i, i)] = k[i] + k.get(i + 1).copied().unwrap_or(0.0);
-            if i + 1 < n {
-                m[(i, i + 1)] = -k[i + 1];
-                m[(i + 1, i)] = -k[i + 1];
-            }
-        }
-        m
+        chain_matrix(&self.storey_stiffness_n_per_m)
     }
 
     /// Modal analysis of the bare building: `K φ = ω² M φ`, solved as the symmetric problem
     /// `L⁻¹ K L⁻ᵀ y = ω² y` with `M = L Lᵀ` (`L = diag(√m)` for lumped masses), `φ = L⁻ᵀ y`.
     pub fn modes(&self) -> Modes {
-        let k = self.stiffness_matrix();
+        self.modes_of(&self.stiffness_matrix())
+    }
+
+    /// Modal analysis of the floors' mass with the stiffness matrix `k` (N/m), as
+    /// [`Building::modes`] (the pushover's first mode with P-Delta).
+    pub fn modes_of(&self, k: &DMatrix<f64>) -> Modes {
         let n = self.storey_count();
         let (a, back) = match &self.mass {
             FloorMass::Lumped(m) => {
@@ -153,7 +378,7 @@ impl Building {
             FloorMass::Matrix(m) => {
                 let l = m.clone().cholesky().expect("positive definite: checked when the building was made").l();
                 let l_inv = l.try_inverse().expect("a Cholesky factor of a positive-definite matrix is invertible");
-                let a = &l_inv * &k * l_inv.transpose();
+                let a = &l_inv * k * l_inv.transpose();
                 (0.5 * (&a + a.transpose()), BackToFloors::Matrix(l_inv.transpose()))
             }
         };
@@ -171,18 +396,38 @@ impl Building {
         Modes { omega_rad_s, shapes }
     }
 
-    /// Classical modal damping matrix `C_s = M Φ diag(2 ζ_r ω_r) Φᵀ M` (N·s/m), with
-    /// mass-normalised Φ; for two storeys it equals the Rayleigh matrix fitted to both ratios.
+    /// The damping matrix (N·s/m): classical modal damping `C_s = M Φ diag(2 ζ_r ω_r) Φᵀ M`
+    /// with mass-normalised Φ (for two storeys it equals the Rayleigh matrix fitted to both
+    /// ratios), or Rayleigh's `a0 M + a1 K0`.
     pub fn damping_matrix(&self) -> DMatrix<f64> {
-        let modes = self.modes();
         let m = self.mass_matrix();
+        if let Some((a0, a1)) = self.rayleigh_coefficients() {
+            return a0 * m + a1 * self.stiffness_matrix();
+        }
+        let modes = self.modes();
+        let ratios = self.damping_ratios();
         let diag = DVector::from_iterator(
             self.storey_count(),
-            self.damping_ratios.iter().zip(&modes.omega_rad_s).map(|(z, w)| 2.0 * z * w),
+            ratios.iter().zip(&modes.omega_rad_s).map(|(z, w)| 2.0 * z * w),
         );
         let mphi = &m * &modes.shapes;
         &mphi * DMatrix::from_diagonal(&diag) * mphi.transpose()
     }
+}
+
+/// The floors' matrix (N/m, tridiagonal) of springs `storey[i]` (N/m) between floor `i` and the
+/// floor below it (the ground under the first): the storeys' stiffness, or P-Delta's.
+pub fn chain_matrix(storey: &[f64]) -> DMatrix<f64> {
+    let n = storey.len();
+    let mut m = DMatrix::zeros(n, n);
+    for i in 0..n {
+        m[(i, i)] = storey[i] + storey.get(i + 1).copied().unwrap_or(0.0);
+        if i + 1 < n {
+            m[(i, i + 1)] = -storey[i + 1];
+            m[(i + 1, i)] = -storey[i + 1];
+        }
+    }
+    m
 }
 
 impl Modes {

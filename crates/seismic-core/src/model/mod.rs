@@ -9,10 +9,11 @@ mod linear;
 mod mass;
 pub mod packed;
 pub mod spec;
+pub mod storeys;
 mod structure;
 pub mod system;
 
-pub use building::{column_storey_stiffness, Building, Modes};
+pub use building::{chain_matrix, column_storey_stiffness, Building, Damping, GravityLoad, HysteresisModel, Modes};
 pub use device::{Attachment, Device, Equations, Parameter, StrokeMeasure};
 pub use devices::inerter::Inerter;
 pub use devices::liquid_column::LiquidColumn;

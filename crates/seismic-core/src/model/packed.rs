@@ -58,12 +58,14 @@ fn same_layout(a: &Structure, b: &Structure) -> bool {
 
 impl<T: Real, const N: usize> Packed<T, N> {
     /// Packs `designs`, one per lane (at most `T::LANES`; lanes beyond them repeat the first).
-    /// None unless every design has `N` DOFs and the layout of the first, and lumped floor
-    /// masses (the fast case; a full mass matrix takes the general model).
+    /// None unless every design has `N` DOFs and the layout of the first, lumped floor masses
+    /// and linear storeys (the fast case; a full mass matrix or yielding storeys take the
+    /// general model).
     pub fn new(designs: &[&Structure]) -> Option<Self> {
         let first = *designs.first()?;
         let lumped: Vec<&[f64]> = designs.iter().map(|d| d.floor_mass().lumped()).collect::<Option<_>>()?;
         if designs.len() > T::LANES
+            || designs.iter().any(|d| d.has_history())
             || first.dof_count() != N
             || !designs.iter().all(|d| d.dof_count() == N && same_layout(first, d))
         {

@@ -3,11 +3,13 @@
 
 use nalgebra::DMatrix;
 
+use super::building::chain_matrix;
 use super::building::Building;
 use super::device::{check_device, Attachment, Coefficients, Device, Equations};
 use super::devices::{Absorber, AnyDevice};
 use super::floors::{Floors, Mass, Strided};
 use super::mass::FloorMass;
+use super::storeys::{StoreyLaw, StoreyState};
 use super::system::{Energies, Model, StateRef, TangentWeights};
 use crate::error::{Error, Result};
 
@@ -17,8 +19,16 @@ pub struct Structure {
     floor_mass: FloorMass,
     /// `M_s 1` per floor, kg (derived from `floor_mass`).
     floor_influence: Vec<f64>,
+    /// The linear part of the floors' stiffness, N/m: the storeys' where they are linear,
+    /// plus P-Delta's geometric stiffness.
     stiffness: DMatrix<f64>,
     damping: DMatrix<f64>,
+    /// The building as given (its storey laws and P-Delta loads, which the absorbers change).
+    building: Building,
+    /// Yielding storeys' laws, ground storey first (empty: linear storeys).
+    laws: Vec<StoreyLaw>,
+    /// Their committed states.
+    committed: Vec<StoreyState>,
     absorbers: Vec<Absorber>,
     /// Per device, where it sits (derived from `absorbers`; the hot loop's view).
     attachments: Vec<Attachment>,
@@ -66,16 +76,39 @@ fn validate_all(absorbers: &[Absorber], floors: usize, gravity_m_s2: f64) -> Res
     Ok(())
 }
 
+/// The linear part of the floors' stiffness (N/m): the storey springs where the storeys are
+/// linear, plus P-Delta's `-P_i / h_i` with the absorbers' masses on their floors.
+fn linear_stiffness(building: &Building, absorbers: &[Absorber], gravity_m_s2: f64) -> Result<DMatrix<f64>> {
+    let mut extra_kg = vec![0.0; building.storey_count()];
+    for a in absorbers {
+        extra_kg[a.floor() - 1] += a.mass_kg();
+    }
+    let geometric = building.geometric_stiffness_n_per_m(&extra_kg, gravity_m_s2)?;
+    let springs = match building.hysteresis() {
+        Some(_) => None,
+        None => Some(building.stiffness_matrix()),
+    };
+    Ok(match (springs, building.p_delta()) {
+        (Some(k), None) => k,
+        (Some(k), Some(_)) => k + chain_matrix(&geometric),
+        (None, _) => chain_matrix(&geometric),
+    })
+}
+
 impl Structure {
     /// Assembles the model; checks every device against the building.
     pub fn new(building: &Building, absorbers: Vec<Absorber>, equations: Equations, gravity_m_s2: f64) -> Result<Self> {
         validate_all(&absorbers, building.storey_count(), gravity_m_s2)?;
         let attachments = attachments(&absorbers, building.storey_count(), equations, gravity_m_s2);
+        let laws = building.hysteresis().map(<[StoreyLaw]>::to_vec).unwrap_or_default();
         Ok(Self {
             floor_mass: building.mass().clone(),
             floor_influence: building.mass().influence(),
-            stiffness: building.stiffness_matrix(),
+            stiffness: linear_stiffness(building, &absorbers, gravity_m_s2)?,
             damping: building.damping_matrix(),
+            building: building.clone(),
+            committed: vec![StoreyState::default(); laws.len()],
+            laws,
             coefficients: coefficients(&absorbers, &attachments),
             attachments,
             absorbers,
@@ -93,6 +126,11 @@ impl Structure {
     pub fn with_absorbers(&self, absorbers: Vec<Absorber>, equations: Equations) -> Result<Self> {
         validate_all(&absorbers, self.floor_count(), self.gravity_m_s2)?;
         let attachments = attachments(&absorbers, self.floor_count(), equations, self.gravity_m_s2);
+        let stiffness = match self.building.p_delta() {
+            // The absorbers' weight loads the storeys below them.
+            Some(_) => linear_stiffness(&self.building, &absorbers, self.gravity_m_s2)?,
+            None => self.stiffness.clone(),
+        };
         Ok(Self {
             coefficients: coefficients(&absorbers, &attachments),
             attachments,
@@ -100,10 +138,28 @@ impl Structure {
             equations,
             floor_mass: self.floor_mass.clone(),
             floor_influence: self.floor_influence.clone(),
-            stiffness: self.stiffness.clone(),
+            stiffness,
             damping: self.damping.clone(),
+            building: self.building.clone(),
+            laws: self.laws.clone(),
+            committed: vec![StoreyState::default(); self.laws.len()],
             gravity_m_s2: self.gravity_m_s2,
         })
+    }
+
+    /// The building as given.
+    pub fn building(&self) -> &Building {
+        &self.building
+    }
+
+    /// The yielding storeys' laws, ground storey first (empty for linear storeys).
+    pub fn storey_laws(&self) -> &[StoreyLaw] {
+        &self.laws
+    }
+
+    /// True when a storey yields (its force depends on its history).
+    pub fn has_history(&self) -> bool {
+        !self.laws.is_empty()
     }
 
     /// Number of floors.
@@ -116,7 +172,8 @@ impl Structure {
         &self.floor_mass
     }
 
-    /// The building's stiffness matrix (floors × floors), N/m.
+    /// The building's stiffness matrix (floors × floors), N/m: its linear part (without the
+    /// yielding storeys, with P-Delta).
     pub fn building_stiffness(&self) -> &DMatrix<f64> {
         &self.stiffness
     }
@@ -153,7 +210,7 @@ impl Structure {
 
     /// True when every device's equations are linear (the exact solution applies).
     pub fn is_linear(&self) -> bool {
-        self.devices().all(|(d, _)| d.is_linear(self.equations))
+        self.laws.is_empty() && self.devices().all(|(d, _)| d.is_linear(self.equations))
     }
 
     /// Each device (statically dispatched) with its attachment.
@@ -196,6 +253,38 @@ impl Structure {
         self.with_floors(|f| f.tangent(w, &mut Strided { data: flat, stride: dofs }));
     }
 
+    /// Storey `i`'s drift (0-based) at displacements `q`, m.
+    fn drift(q: &[f64], i: usize) -> f64 {
+        if i == 0 {
+            q[0]
+        } else {
+            q[i] - q[i - 1]
+        }
+    }
+
+    /// Adds the yielding storeys' forces (into `r`) and tangents (into `k`), each evaluated
+    /// from its committed state at the trial drift of `q`.
+    fn storey_terms(&self, q: &[f64], mut r: Option<&mut [f64]>, mut k: Option<(TangentWeights, &mut DMatrix<f64>)>) {
+        for (i, (law, c)) in self.laws.iter().zip(&self.committed).enumerate() {
+            let t = law.trial(c, Self::drift(q, i));
+            if let Some(r) = r.as_deref_mut() {
+                r[i] += t.force_n;
+                if i > 0 {
+                    r[i - 1] -= t.force_n;
+                }
+            }
+            if let Some((w, k)) = k.as_mut() {
+                let kt = w.stiffness * t.tangent_n_per_m;
+                k[(i, i)] += kt;
+                if i > 0 {
+                    k[(i - 1, i - 1)] += kt;
+                    k[(i - 1, i)] -= kt;
+                    k[(i, i - 1)] -= kt;
+                }
+            }
+        }
+    }
+
     /// Adds every device's residual rows (into `r`) and tangent entries (into `k`).
     fn device_terms(
         &self,
@@ -216,19 +305,38 @@ impl Model for Structure {
         self.floor_count() + self.absorbers.len()
     }
 
+    fn commit(&mut self, s: StateRef) {
+        for (i, (law, c)) in self.laws.iter().zip(&mut self.committed).enumerate() {
+            let d = Self::drift(s.q, i);
+            *c = c.committed(d, law.trial(c, d));
+        }
+    }
+
+    fn storeys(&self) -> &[StoreyState] {
+        &self.committed
+    }
+
+    fn critical_storey(&self, q: &[f64]) -> Option<(usize, f64)> {
+        let ductility = |i: usize| (Self::drift(q, i) / self.laws[i].yield_drift_m()).abs();
+        (0..self.laws.len()).map(|i| (i + 1, ductility(i))).max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
     fn residual(&self, s: StateRef, a_g: f64, r: &mut [f64]) {
         self.floor_residual(s, a_g, r);
+        self.storey_terms(s.q, Some(r), None);
         self.device_terms(s, a_g, Some(r), None);
     }
 
     fn tangent(&self, s: StateRef, a_g: f64, w: TangentWeights, k: &mut DMatrix<f64>) {
         self.floor_tangent(w, k);
+        self.storey_terms(s.q, None, Some((w, k)));
         self.device_terms(s, a_g, None, Some((w, k)));
     }
 
     fn residual_and_tangent(&self, s: StateRef, a_g: f64, w: TangentWeights, r: &mut [f64], k: &mut DMatrix<f64>) {
         self.floor_residual(s, a_g, r);
         self.floor_tangent(w, k);
+        self.storey_terms(s.q, Some(r), Some((w, k)));
         self.device_terms(s, a_g, Some(r), Some((w, k)));
     }
 

@@ -3,6 +3,8 @@
 
 use nalgebra::DMatrix;
 
+use super::storeys::StoreyState;
+
 /// Frequency ratio `f = ω_d / Ω` and damping ratio `ζ` of an absorber (both -): what the
 /// closed-form rules and the optimisers choose, and what a [`DeviceSpec`](super::spec::DeviceSpec) turns into a device.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,9 +67,9 @@ impl TangentWeights {
 /// Newton cannot solve is retried (halved) from the committed state as it stands; the transient
 /// driver calls [`Model::commit`] once a step (or a half step) has converged. An element whose
 /// forces depend on its history (a yielding storey) keeps that history there; one without
-/// history has nothing to commit. Every element today has none: the fixed-size path
-/// ([`Packed`](super::packed::Packed)) and the reference integrators (Dop853, the exact
-/// solution) step such models only.
+/// history has nothing to commit. The yielding storeys ([`super::storeys`]) have one; the
+/// fixed-size path ([`Packed`](super::packed::Packed)) and the reference integrators (Dop853,
+/// the exact solution) step models without history only.
 pub trait Model {
     /// Number of degrees of freedom.
     fn dof_count(&self) -> usize;
@@ -75,6 +77,18 @@ pub trait Model {
     /// step's evaluations start. The default (no element with history) keeps nothing.
     fn commit(&mut self, s: StateRef) {
         let _ = s;
+    }
+    /// The yielding storeys' committed states, ground storey first (empty: no storey with
+    /// history), what storey recorders read after each committed step.
+    fn storeys(&self) -> &[StoreyState] {
+        &[]
+    }
+    /// The storey (1-based) furthest beyond its yield drift at displacements `q`, with that
+    /// drift over its yield drift (-): what a collapse is reported by. None without yielding
+    /// storeys.
+    fn critical_storey(&self, q: &[f64]) -> Option<(usize, f64)> {
+        let _ = q;
+        None
     }
     /// Writes the residual into `r` for ground acceleration `a_g_m_s2`.
     fn residual(&self, s: StateRef, a_g_m_s2: f64, r: &mut [f64]);

@@ -166,6 +166,25 @@ impl GroundMotion {
         }
     }
 
+    /// The record followed by `seconds` (s) of zero ground motion, whole samples rounded up:
+    /// what lets a yielding building settle to its residual drift.
+    pub fn with_free_vibration(&self, seconds: f64) -> Result<Self> {
+        let extra = (seconds / self.dt_s).ceil();
+        if !(extra.is_finite() && extra >= 0.0 && self.acc_m_s2.len() as f64 + extra <= MAX_SAMPLES as f64) {
+            return Err(Error::Record {
+                source_name: self.name.clone(),
+                message: format!(
+                    "free_vibration_s = {} adds {extra} samples of {} s: above the limit of {MAX_SAMPLES} samples",
+                    crate::numbers::show(seconds),
+                    crate::numbers::show(self.dt_s)
+                ),
+            });
+        }
+        let mut acc_m_s2 = self.acc_m_s2.clone();
+        acc_m_s2.resize(acc_m_s2.len() + extra as usize, 0.0);
+        Ok(Self { acc_m_s2, ..self.clone() })
+    }
+
     /// Number of analysis steps with `substeps` steps per sample interval.
     pub fn step_count(&self, substeps: usize) -> usize {
         (self.acc_m_s2.len() - 1) * substeps

@@ -2,6 +2,7 @@
 //! check and the initial accelerations.
 
 use crate::failure::IntegrationError;
+use crate::model::storeys::StoreyState;
 use crate::model::system::{Model, StateRef, TangentWeights};
 
 /// Sees every committed step of an analysis (an OpenSees recorder); `T` holds one design
@@ -9,6 +10,11 @@ use crate::model::system::{Model, StateRef, TangentWeights};
 pub trait Recorder<T = f64> {
     /// Called once per committed step, including the initial state at `t_s = 0`.
     fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef<T>);
+    /// Called just before each [`Recorder::commit`] with the model's yielding storeys as
+    /// committed ([`Model::storeys`]), where it has any. The default ignores them.
+    fn commit_storeys(&mut self, storeys: &[StoreyState]) {
+        let _ = storeys;
+    }
 }
 
 impl<T, A: Recorder<T>, B: Recorder<T>> Recorder<T> for (A, B) {
@@ -16,11 +22,18 @@ impl<T, A: Recorder<T>, B: Recorder<T>> Recorder<T> for (A, B) {
         self.0.commit(t_s, a_g_m_s2, s);
         self.1.commit(t_s, a_g_m_s2, s);
     }
+    fn commit_storeys(&mut self, storeys: &[StoreyState]) {
+        self.0.commit_storeys(storeys);
+        self.1.commit_storeys(storeys);
+    }
 }
 
 impl<T, R: Recorder<T> + ?Sized> Recorder<T> for &mut R {
     fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef<T>) {
         (**self).commit(t_s, a_g_m_s2, s);
+    }
+    fn commit_storeys(&mut self, storeys: &[StoreyState]) {
+        (**self).commit_storeys(storeys);
     }
 }
 

@@ -64,6 +64,12 @@ pub fn integrate<M: Model>(
     settings: &DopriSettings,
     recorder: &mut impl Recorder,
 ) -> Result<IntegrationStats, IntegrationError> {
+    if !model.storeys().is_empty() {
+        return Err(IntegrationError::Reference {
+            time_s: 0.0,
+            message: "Dop853 steps models without history only (these storeys yield)".into(),
+        });
+    }
     let n = model.dof_count();
     let h = ground.interval_s() / substeps as f64;
     let mut y = DVector::zeros(2 * n + 1);

@@ -41,7 +41,7 @@ pub fn integrate<M: Model, R: IntegrationRule + ?Sized, E: Excitation + ?Sized>(
     if !accelerations(&*step.model, &step.st.q0, &step.st.v0, a_g0, &mut mass, &mut step.st.a0) {
         return Err(IntegrationError::SingularMass { time_s: 0.0 });
     }
-    recorder.commit(0.0, a_g0, StateRef { q: &step.st.q0, v: &step.st.v0, a: &step.st.a0 });
+    record(&*step.model, recorder, 0.0, a_g0, &step.st);
     let driver = Driver { settings, excitation };
     let mut stats = IntegrationStats::default();
     let mut q1 = vec![0.0; n];
@@ -53,11 +53,21 @@ pub fn integrate<M: Model, R: IntegrationRule + ?Sized, E: Excitation + ?Sized>(
         let t1 = k as f64 * h;
         check_state(t1, &step.st.q0, &step.st.v0)?;
         check_interrupt(k, t1)?;
-        recorder.commit(t1, a_g1, StateRef { q: &step.st.q0, v: &step.st.v0, a: &step.st.a0 });
+        record(&*step.model, recorder, t1, a_g1, &step.st);
         stats.steps += 1;
         previous = a_g1;
     }
     Ok(stats)
+}
+
+/// Shows the committed state `st` at `t_s` under `a_g` to `recorder`, the model's yielding
+/// storeys first.
+fn record<M: Model>(model: &M, recorder: &mut impl Recorder, t_s: f64, a_g: f64, st: &StepState) {
+    let storeys = model.storeys();
+    if !storeys.is_empty() {
+        recorder.commit_storeys(storeys);
+    }
+    recorder.commit(t_s, a_g, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
 }
 
 /// One step as a nonlinear system in the end displacements.
@@ -158,7 +168,14 @@ impl<E: Excitation + ?Sized> Driver<'_, E> {
                 Ok(())
             }
             Err(failure) if depth >= self.settings.max_halvings => {
-                Err(IntegrationError::Newton { time_s: t0 + h, failure, retries: depth })
+                let time_s = t0 + h;
+                Err(match step.model.critical_storey(q1) {
+                    // Newton fails at every sub-step where a storey has lost its stiffness.
+                    Some((storey, ductility)) => {
+                        IntegrationError::Collapse { time_s, storey, ductility, failure, retries: depth }
+                    }
+                    None => IntegrationError::Newton { time_s, failure, retries: depth },
+                })
             }
             Err(_) => {
                 if depth == 0 {

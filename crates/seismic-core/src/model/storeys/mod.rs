@@ -1,0 +1,127 @@
+//! Yielding storeys (OpenSees' uniaxial materials on a storey's drift `d = x_i - x_(i-1)`): each
+//! law turns the last committed state and a trial drift into the storey's force and consistent
+//! tangent, changing nothing ([`StoreyLaw::trial`], OpenSees' `setTrialStrain`); the model makes
+//! the converged one the committed state ([`StoreyState::committed`], `commitState`). A step
+//! Newton cannot solve is retried from the committed state as it stands: there is nothing to
+//! revert.
+
+mod bilinear;
+mod bouc_wen;
+
+pub use bilinear::Bilinear;
+pub use bouc_wen::{BoucWen, DEFAULT_BETA, DEFAULT_EXPONENT, DEFAULT_GAMMA};
+
+use crate::error::Invalid;
+
+/// What a storey remembers between steps: its committed drift (m), force (N), Bouc-Wen's
+/// hysteretic variable `z` (-, 0 for the bilinear law) and the work its force has done,
+/// `W = ∫ F dd` (J, trapezoidal over the converged steps, as OpenSees' `Steel01` accumulates it).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StoreyState {
+    /// Drift, m.
+    pub drift_m: f64,
+    /// Hysteretic force (the storey's shear without P-Delta or damping), N.
+    pub force_n: f64,
+    /// Bouc-Wen's `z` (-1 ≤ z ≤ 1); 0 for the bilinear law.
+    pub z: f64,
+    /// Work of the hysteretic force since rest, J.
+    pub work_j: f64,
+}
+
+/// A law's answer at a trial drift: the force (N), its consistent tangent `dF/dd` (N/m) and
+/// the state it would commit to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trial {
+    /// Force, N.
+    pub force_n: f64,
+    /// Consistent tangent, N/m.
+    pub tangent_n_per_m: f64,
+    /// Bouc-Wen's `z` at the trial drift (0 for the bilinear law).
+    pub z: f64,
+}
+
+impl StoreyState {
+    /// The state after the step from `self` to drift `drift_m`, whose law gave `trial`; the
+    /// work grows by the trapezoid `½ (F_0 + F_1) (d_1 - d_0)`.
+    pub fn committed(&self, drift_m: f64, trial: Trial) -> Self {
+        Self {
+            drift_m,
+            force_n: trial.force_n,
+            z: trial.z,
+            work_j: self.work_j + 0.5 * (self.force_n + trial.force_n) * (drift_m - self.drift_m),
+        }
+    }
+}
+
+/// One storey's hysteresis law, with its elastic stiffness `k` (N/m) and strength `f_y` (N).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StoreyLaw {
+    /// Kinematic hardening (OpenSees `Steel01`, three arguments).
+    Bilinear(Bilinear),
+    /// Smooth hysteresis (OpenSees `BoucWen`, `A = 1`, no degradation).
+    BoucWen(BoucWen),
+}
+
+impl StoreyLaw {
+    /// Force, tangent and `z` at trial drift `drift_m` (m) from the committed state `c`.
+    #[inline]
+    pub fn trial(&self, c: &StoreyState, drift_m: f64) -> Trial {
+        match self {
+            Self::Bilinear(l) => l.trial(c, drift_m),
+            Self::BoucWen(l) => l.trial(c, drift_m),
+        }
+    }
+
+    /// Elastic stiffness `k`, N/m.
+    pub fn stiffness_n_per_m(&self) -> f64 {
+        match self {
+            Self::Bilinear(l) => l.stiffness_n_per_m,
+            Self::BoucWen(l) => l.stiffness_n_per_m,
+        }
+    }
+
+    /// Strength `f_y`, N.
+    pub fn yield_force_n(&self) -> f64 {
+        match self {
+            Self::Bilinear(l) => l.yield_force_n,
+            Self::BoucWen(l) => l.yield_force_n,
+        }
+    }
+
+    /// Yield drift `f_y / k`, m: what a ductility is measured against.
+    pub fn yield_drift_m(&self) -> f64 {
+        self.yield_force_n() / self.stiffness_n_per_m()
+    }
+
+    /// Post-yield stiffness ratio (`b` of the bilinear law, `α` of Bouc-Wen), -.
+    pub fn post_yield_ratio(&self) -> f64 {
+        match self {
+            Self::Bilinear(l) => l.post_yield_ratio,
+            Self::BoucWen(l) => l.alpha,
+        }
+    }
+
+    /// The law's name in a scenario (`model = "…"`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Bilinear(_) => "bilinear",
+            Self::BoucWen(_) => "bouc-wen",
+        }
+    }
+
+    /// Checks the parameters, naming the scenario key at fault.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        crate::model::spec::key_positive("yield_force_n", self.yield_force_n())?;
+        let r = self.post_yield_ratio();
+        if !(r.is_finite() && (0.0..1.0).contains(&r)) {
+            return Err(Invalid::key(
+                "post_yield_ratio",
+                format!("post_yield_ratio = {} must be in [0, 1)", crate::numbers::show(r)),
+            ));
+        }
+        match self {
+            Self::Bilinear(_) => Ok(()),
+            Self::BoucWen(l) => l.validate(),
+        }
+    }
+}
