@@ -19,9 +19,9 @@ pub enum IntegrationError {
     /// Newton did not converge even after splitting the step.
     #[error("Newton failed at t = {time_s:.6} s: {failure} (after {retries} step halvings)")]
     Newton { time_s: f64, failure: NewtonFailure, retries: u32 },
-    /// Newton did not converge even after splitting the step, in a building whose storeys
-    /// yield: the storey furthest beyond its yield drift is named.
-    #[error("the storeys collapsed at t = {time_s:.6} s: Newton failed ({failure}, after {retries} step halvings) with storey {storey} at {ductility:.3} times its yield drift")]
+    /// The storeys of a yielding building collapsed: Newton failed at every sub-step, or the
+    /// drift left every physical bound. The storey furthest beyond its yield drift is named.
+    #[error("the storeys collapsed at t = {time_s:.6} s: {detail}, with storey {storey} at {ductility:.3e} times its yield drift")]
     Collapse {
         /// When, s.
         time_s: f64,
@@ -29,10 +29,8 @@ pub enum IntegrationError {
         storey: usize,
         /// Its drift over its yield drift, -.
         ductility: f64,
-        /// Newton's last failure.
-        failure: NewtonFailure,
-        /// Halvings tried.
-        retries: u32,
+        /// What failed, in words.
+        detail: String,
     },
     /// The state left every physical bound (unstable step or parameters).
     #[error("the response diverged at t = {time_s:.6} s: DOF {} reached {value:e} (an unstable step size or parameters)", dof + 1)]

@@ -35,10 +35,12 @@ pub const DEFAULT_BETA: f64 = 0.5;
 /// Default γ.
 pub const DEFAULT_GAMMA: f64 = 0.5;
 
-/// Newton on `z` stops at this change (z is of order 1).
-const Z_TOLERANCE: f64 = 1e-14;
-/// Newton iterations on `z` before it falls back to bisection's answer.
-const Z_ITERATIONS: usize = 60;
+/// Newton on `z` stops at this change relative to `z` (far below yield `z` is as small as the
+/// drift over `u_y`: the test must be relative for the linear limit to hold).
+const Z_TOLERANCE: f64 = 1e-15;
+/// Most iterations on `z` (Newton converges in a few; bisection, its fallback, in about a
+/// hundred at worst).
+const Z_ITERATIONS: usize = 200;
 
 impl BoucWen {
     /// Fails unless `n ≥ 1`, `β + γ = 1` and `-β ≤ γ ≤ β`, naming the key.
@@ -116,7 +118,8 @@ impl BoucWen {
             }
             let change = (next - z).abs();
             z = next;
-            if change <= Z_TOLERANCE || hi - lo <= Z_TOLERANCE {
+            let scale = z.abs().max(f64::MIN_POSITIVE);
+            if change <= Z_TOLERANCE * scale || hi - lo <= Z_TOLERANCE * scale {
                 break;
             }
         }
