@@ -8,6 +8,9 @@ venv="$(mktemp -d)/venv"
 python3 -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
 "$venv/bin/python" -m pip install --quiet maturin pytest numpy pandas matplotlib
+# The workspace's own target folder: the extension reuses the dependencies the tests built
+# (pip builds in a temporary copy otherwise, from scratch).
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
 "$venv/bin/python" -m pip install --quiet ./python
 cargo build --release --quiet --bin seismic
 MPLBACKEND=Agg "$venv/bin/python" -m pytest -p no:cacheprovider python/tests

@@ -2,9 +2,8 @@
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 
-fuzz_target!(|data: &[u8]| {
-    let text = String::from_utf8_lossy(data);
-    if let Err(e) = seismic::scenario::Scenario::parse(&text, std::path::Path::new("fuzz.toml")) {
-        assert!(!e.to_string().contains('\n'), "{e}");
-    }
-});
+#[allow(dead_code)] // each target calls one of the checks
+#[path = "../checks.rs"]
+mod checks;
+
+fuzz_target!(|data: &[u8]| checks::scenario(data));

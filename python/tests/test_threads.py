@@ -42,7 +42,10 @@ def assert_ctrl_c_stops(tmp_path, text, call):
     and asserts that it ends with KeyboardInterrupt within 5 s."""
     script = tmp_path / "job.py"
     script.write_text(
-        "import seismic, sys\n"
+        "import seismic, signal, sys\n"
+        # Python turns SIGINT into KeyboardInterrupt only where its parent did not ignore the
+        # signal (a job started in the background of a shell does): install it whatever.
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         f"s = seismic.Scenario.from_toml({text!r})\n"
         "print('started', flush=True)\n"
         "try:\n"
