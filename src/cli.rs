@@ -103,6 +103,15 @@ pub enum Command {
         #[arg(long = "record", value_name = "FILE")]
         records: Vec<PathBuf>,
     },
+    /// Static pushover of the bare building (`[pushover]`; no records needed): the capacity
+    /// curve to a target roof drift ratio, P-Delta included.
+    Pushover {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// Output folder (default: output/<scenario name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Frequency responses of the bare building and every design, and the mass-ratio families.
     Frf {
         /// Scenario file (TOML).

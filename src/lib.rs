@@ -22,7 +22,7 @@ pub mod validate;
 
 pub use seismic_core::{
     accuracy, design, error, frf, generate, identify, input, interrupt, lanes, metrics, model, numbers, plausibility,
-    record, signal, solver, spectrum,
+    pushover, record, signal, solver, spectrum,
 };
 pub use seismic_core::{Error, Result};
 

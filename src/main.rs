@@ -94,16 +94,16 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
         | cli::Command::Spectrum { scenario, out, records }
         | cli::Command::Sweep { scenario, out, records, .. }
         | cli::Command::Merge { scenario, out, records, .. } => (scenario, out, records),
-        cli::Command::Validate { scenario, out, .. } | cli::Command::Identify { scenario, out, .. } => {
-            (scenario, out, &none)
-        }
+        cli::Command::Validate { scenario, out, .. }
+        | cli::Command::Identify { scenario, out, .. }
+        | cli::Command::Pushover { scenario, out } => (scenario, out, &none),
     };
     let (path, out) = (path.clone(), out.clone());
     let scenario = Scenario::load(&path)?.with_record_files(extra)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("output").join(&scenario.name));
     // Every input is read and checked before the folder is locked and any work starts.
-    // (identify reads a measurement, not the scenario's records)
-    let records = if matches!(command, cli::Command::Identify { .. }) {
+    // (identify reads a measurement, pushover no record: neither reads the scenario's records)
+    let records = if matches!(command, cli::Command::Identify { .. } | cli::Command::Pushover { .. }) {
         Vec::new()
     } else {
         seismic::app::check_generated(&scenario)?;
@@ -196,6 +196,12 @@ fn execute(command: cli::Command) -> anyhow::Result<()> {
             let report = computed(seismic::app::spectra(&scenario, &records))?;
             say(&seismic::output::spectrum_table(&report));
             seismic::output::write_spectrum(&report, &mut folder)?
+        }
+        cli::Command::Pushover { .. } => {
+            let mut folder = OutputDir::open(&dir, &inputs)?;
+            let report = computed(seismic::app::pushover(&scenario))?;
+            say(&seismic::output::pushover_table(&report));
+            seismic::output::write_pushover(&report, &mut folder)?
         }
         cli::Command::Frf { .. } => {
             let mut folder = OutputDir::open(&dir, &inputs)?;

@@ -139,8 +139,8 @@ fn batched_samples_equal_one_at_a_time_samples() {
     let mut hht = s.analysis.clone();
     (hht.integrator, hht.alpha) = (seismic::scenario::IntegratorName::Hht, -0.1);
     for a in [&s.analysis, &failing, &hht] {
-        let batched = J1Evaluator::new(&bare, &records, a, s.storey_height_m).evaluate_all(&designs, 0);
-        let single = J1Evaluator::new(&bare, &records, a, s.storey_height_m);
+        let batched = J1Evaluator::new(&bare, &records, a).evaluate_all(&designs, 0);
+        let single = J1Evaluator::new(&bare, &records, a);
         for (d, b) in designs.iter().zip(&batched) {
             let one = single.evaluate(d, 0).unwrap();
             assert_eq!(b.as_ref().unwrap(), &one);
@@ -393,7 +393,7 @@ fn assert_apart_in_lanes(s: &Scenario, a: &Structure, b: &Structure) {
     assert!(lanes.is_none(), "the two designs were packed into lanes");
     let records = vec![ground];
     let bare = Structure::bare(&s.building, 9.81).unwrap();
-    let evaluator = J1Evaluator::new(&bare, &records, &s.analysis, s.storey_height_m);
+    let evaluator = J1Evaluator::new(&bare, &records, &s.analysis);
     let designs: Vec<Vec<Absorber>> = [a, b].iter().map(|m| m.absorbers().to_vec()).collect();
     for (d, batched) in designs.iter().zip(evaluator.evaluate_all(&designs, 0)) {
         assert_eq!(batched.unwrap(), evaluator.evaluate(d, 0).unwrap());

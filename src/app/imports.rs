@@ -20,6 +20,7 @@ pub(super) use crate::metrics::{
 pub(super) use crate::model::LinearSystem;
 pub(super) use crate::model::{Absorber, Equations, Model, Structure};
 pub(super) use crate::record::{parse_record, GroundMotion};
+pub(super) use crate::scenario::in_scenario;
 pub(super) use crate::scenario::{
     AnalysisSettings, IntegratorName, RecordSource, RecordSpec, Scenario, SpectralPeriod,
 };

@@ -10,6 +10,7 @@ mod history_plot;
 mod identify_out;
 pub mod journal;
 mod json;
+mod pushover_out;
 mod report;
 mod spectrum_out;
 mod sweep_out;
@@ -20,6 +21,7 @@ pub use design_out::{design_csv, design_json, design_table, ga_history_csv};
 pub use frf_out::{frf_files, frf_summary, frf_tables};
 pub use identify_out::{amplitude_ratio_csv, identify_files, identify_json, identify_table};
 pub use json::summary_json;
+pub use pushover_out::{pushover_csv, pushover_files, pushover_json, pushover_table};
 pub use spectrum_out::{spectrum_csv, spectrum_files, spectrum_table};
 pub use sweep_out::{read_shard, read_sweep_table, sweep_files, sweep_table, sweep_table_csv, SweepColumns};
 pub use table::run_table;
@@ -64,6 +66,12 @@ pub fn write_frf(r: &FrfReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
 pub fn write_identify(id: &crate::identify::Identification, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
     let files = identify_files(id)?;
     out.commit("identify", with_report("identify", &id.scenario, &identify_table(id), &id.warnings, files))
+}
+
+/// Writes the capacity curve of `seismic pushover` into `out`.
+pub fn write_pushover(r: &crate::app::PushoverReport, out: &mut OutputDir) -> Result<Vec<PathBuf>> {
+    let files = pushover_files(r)?;
+    out.commit("pushover", with_report("pushover", &r.scenario, &pushover_table(r), &[], files))
 }
 
 /// Writes the spectra of `seismic spectrum` into `out`.

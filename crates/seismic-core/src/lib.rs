@@ -29,6 +29,7 @@ pub mod metrics;
 pub mod model;
 pub mod numbers;
 pub mod plausibility;
+pub mod pushover;
 pub mod record;
 pub mod signal;
 pub mod solver;
