@@ -20,6 +20,8 @@ pub struct RunReport {
     pub absorbers: Vec<DesignedAbsorber>,
     /// Analysis settings used.
     pub analysis: AnalysisSettings,
+    /// Whether the storeys yield (`[building.hysteresis]`).
+    pub yielding: bool,
     /// One result per record, in scenario order.
     pub records: Vec<RecordResult>,
     /// Recordings given as components (`components = [...]`): J1 per component and the worse.
@@ -222,6 +224,7 @@ fn run_inner(
         equivalent_masses_kg,
         absorbers,
         analysis: a.clone(),
+        yielding: scenario.building.hysteresis().is_some(),
         recordings: recordings(&scenario.records, &results),
         ensembles: ensembles(&scenario.records),
         records: results,

@@ -1,6 +1,8 @@
 //! Figures of `seismic run`, one set per record: the response floor's displacement normalised
 //! by its peak without absorbers, with and without them (the paper's regression quantity); each
-//! absorber's own coordinate (pendulum angle, stroke); and the absolute floor accelerations.
+//! absorber's own coordinate (pendulum angle, stroke); the absolute floor accelerations; and,
+//! where the storeys yield, each storey's force-drift loops and the residual drift of every
+//! storey, with and without the absorbers.
 
 use super::csv_out::{history_columns, history_values};
 use super::figure::{self, subscript, Axis, Figure, Line, Mark, Markers, Panel, Plot};
@@ -83,6 +85,63 @@ pub fn history_figures(report: &RunReport, index: usize) -> Result<Vec<(String, 
     files.extend(figure::files(
         &format!("{}_floor_accelerations", rec.name),
         &Plot::Lines(Figure { title, panels: acceleration_panels }),
+    )?);
+    if report.yielding {
+        files.extend(storey_figures(rec, &under)?);
+    }
+    Ok(files)
+}
+
+/// `<record>_storey_loops` (each storey's hysteretic force against its drift, top storey
+/// first) and `<record>_residual_drift` (the drift left at the end, storey by storey), with and
+/// without the absorbers.
+fn storey_figures(rec: &crate::app::RecordResult, under: &str) -> Result<Vec<(String, Vec<u8>)>> {
+    let storeys = rec.loops.storeys;
+    let column = |l: &crate::metrics::StoreyLoops, i: usize, force: bool| -> Vec<f64> {
+        let v = if force { &l.force_n } else { &l.drift_m };
+        v.iter().skip(i).step_by(storeys.max(1)).map(|x| if force { x / 1e3 } else { *x }).collect()
+    };
+    let panels = (0..storeys)
+        .rev()
+        .map(|i| Panel {
+            x_label: format!("storey {} drift d{} (m)", i + 1, subscript(i + 1)),
+            y_label: format!("storey {} force (kN)", i + 1),
+            lines: vec![
+                Line {
+                    name: "without absorbers".into(),
+                    x: column(&rec.loops_uncontrolled, i, false),
+                    y: column(&rec.loops_uncontrolled, i, true),
+                    markers: Markers::None,
+                },
+                Line {
+                    name: "with absorbers".into(),
+                    x: column(&rec.loops, i, false),
+                    y: column(&rec.loops, i, true),
+                    markers: Markers::None,
+                },
+            ],
+            ..Panel::default()
+        })
+        .collect();
+    let title = format!("Storey force-drift loops (hysteretic force, without P-Delta or damping)\n{under}");
+    let mut files = figure::files(&format!("{}_storey_loops", rec.name), &Plot::Lines(Figure { title, panels }))?;
+    let profile = |name: &str, s: &[crate::metrics::StoreyResponse]| Line {
+        name: name.into(),
+        x: s.iter().map(|s| s.residual_drift_m).collect(),
+        y: s.iter().map(|s| s.storey as f64).collect(),
+        markers: Markers::All,
+    };
+    let panel = Panel {
+        x_label: "residual drift (m)".into(),
+        y_label: "storey (-)".into(),
+        lines: vec![profile("without absorbers", &rec.storeys_uncontrolled), profile("with absorbers", &rec.storeys)],
+        marks: vec![Mark { axis: Axis::X, at: 0.0, label: String::new() }],
+        ..Panel::default()
+    };
+    let title = format!("Residual drift at the end of the run, storey by storey\n{under}");
+    files.extend(figure::files(
+        &format!("{}_residual_drift", rec.name),
+        &Plot::Lines(Figure { title, panels: vec![panel] }),
     )?);
     Ok(files)
 }

@@ -5,7 +5,7 @@ mod storeys;
 pub use storeys::{StoreyLoops, StoreyRecorder, StoreyResponse};
 
 use crate::lanes::Real;
-use crate::model::storeys::StoreyState;
+use crate::model::storeys::state::StoreyState;
 use crate::model::{Absorber, Attachment, Device, Model, StateRef, StrokeMeasure, Structure};
 use crate::solver::Recorder;
 

@@ -1,7 +1,7 @@
 //! What each storey went through: its peak and residual drift, ductility, peak shear and the
 //! work of its hysteretic force, with the force-drift loops for figures.
 
-use crate::model::storeys::StoreyState;
+use crate::model::storeys::state::StoreyState;
 use crate::model::{StateRef, Structure};
 use crate::solver::Recorder;
 

@@ -3,7 +3,7 @@
 
 use nalgebra::DMatrix;
 
-use super::storeys::StoreyState;
+use super::storeys::state::StoreyState;
 
 /// Frequency ratio `f = ω_d / Ω` and damping ratio `ζ` of an absorber (both -): what the
 /// closed-form rules and the optimisers choose, and what a [`DeviceSpec`](super::spec::DeviceSpec) turns into a device.

@@ -2,7 +2,7 @@
 //! check and the initial accelerations.
 
 use crate::failure::IntegrationError;
-use crate::model::storeys::StoreyState;
+use crate::model::storeys::state::StoreyState;
 use crate::model::system::{Model, StateRef, TangentWeights};
 
 /// Sees every committed step of an analysis (an OpenSees recorder); `T` holds one design

@@ -2,7 +2,7 @@
 //! (`f_y`, `E0 = k`, `b`; no isotropic hardening). The force is the elastic trial
 //! `F_c + k (d - d_c)` confined to the band `b k d ± f_y (1 - b)`: a closed-form return map.
 
-use super::{StoreyState, Trial};
+use super::state::{StoreyState, Trial};
 
 /// Bilinear storey: elastic stiffness (N/m), strength (N), post-yield stiffness ratio `b` (-).
 #[derive(Debug, Clone, Copy, PartialEq)]

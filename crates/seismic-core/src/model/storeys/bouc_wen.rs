@@ -7,7 +7,7 @@
 //! root (between `z_0` and ±1, where `β + γ = 1`), and differentiates that update for the
 //! consistent tangent.
 
-use super::{StoreyState, Trial};
+use super::state::{StoreyState, Trial};
 use crate::error::Invalid;
 
 /// Bouc-Wen storey: elastic stiffness (N/m), strength (N), post-yield ratio `α`, exponent `n`,
