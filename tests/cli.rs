@@ -241,7 +241,12 @@ fn bad_scenarios_fail_cleanly() {
             RECORD,
             vec!["linear models only"],
         ),
-        ("no-records", GOOD[..GOOD.find("[[records]]").unwrap()].to_string(), RECORD, vec!["missing field `records`"]),
+        (
+            "no-records",
+            GOOD[..GOOD.find("[[records]]").unwrap()].to_string(),
+            RECORD,
+            vec!["no [[records]]: give at least one ground motion"],
+        ),
         ("units", GOOD.into(), "% dt=0.005\n0\n1\n", vec!["does not state its units"]),
         (
             "bounds",

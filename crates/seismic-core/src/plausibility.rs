@@ -44,7 +44,7 @@ pub fn response_warnings(
             .fold((0, 0.0), |best, (i, r)| if r > best.1 { (i, r) } else { best });
         if ratio > MAX_ELASTIC_DRIFT_RATIO {
             out.push(format!(
-                "the largest inter-storey drift ratio {label} the absorbers is {:.1} % (storey {}, {} m high), beyond {:.1} %: the elastic-column model no longer holds",
+                "the largest inter-storey drift {label} the absorbers is {:.1} % of its storey's height (storey {}, {} m), beyond {:.1} %: the elastic-column model no longer holds",
                 100.0 * ratio,
                 storey + 1,
                 heights[storey],
