@@ -35,8 +35,9 @@ pub struct PushoverSettings {
 pub const DEFAULT_TARGET_ROOF_DRIFT_RATIO: f64 = 0.05;
 /// Default increment count.
 pub const DEFAULT_PUSHOVER_STEPS: usize = 1000;
-/// Most increments of a pushover.
-pub const MAX_PUSHOVER_STEPS: usize = 10_000_000;
+/// Most increments of a pushover (each keeps a point of the curve with every storey's drift:
+/// a million points of 50 storeys is 400 MB).
+pub const MAX_PUSHOVER_STEPS: usize = 1_000_000;
 
 impl Default for PushoverSettings {
     fn default() -> Self {

@@ -93,8 +93,9 @@ impl Storeys {
     fn forces(&self, x: &[f64]) -> (DVector<f64>, DMatrix<f64>) {
         let mut r = &self.geometric * DVector::from_column_slice(x);
         let mut k = self.geometric.clone();
+        let d = drifts(x);
         for (i, (law, c)) in self.laws.iter().zip(&self.committed).enumerate() {
-            let t = law.trial(c, drifts(x)[i]);
+            let t = law.trial(c, d[i]);
             r[i] += t.force_n;
             k[(i, i)] += t.tangent_n_per_m;
             if i > 0 {
