@@ -187,9 +187,10 @@ fn hht_and_generalised_alpha_take_the_fixed_size_path_and_agree_with_the_general
             let mut a = s.analysis.clone();
             (a.equations, a.integrator, a.alpha, a.rho_inf) = (equations, integrator, -0.1, 0.8);
             let driver = a.newmark.driver();
-            let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
+            let mut packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
             let mut rec = ResponseRecorder::new(Layout::of(model, 2), 4, None);
-            let outcome = seismic::solver::lockstep::integrate(&packed, &rule, &driver, &ground, n, &mut rec).unwrap();
+            let outcome =
+                seismic::solver::lockstep::integrate(&mut packed, &rule, &driver, &ground, n, &mut rec).unwrap();
             assert!(outcome.failures[0].is_none(), "{:?}", outcome.failures);
             let fixed = rec.finish().0;
             let mut rec = ResponseRecorder::new(Layout::of(model, 2), model.dof_count(), None);
@@ -224,10 +225,11 @@ fn hht_and_generalised_alpha_take_the_fixed_size_path_and_agree_with_the_general
     for (_, rule) in rules {
         let mut driver = s.analysis.newmark.driver();
         (driver.newton.max_iterations, driver.newton.tolerance) = (1, 1e-12);
-        let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
+        let mut packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
         let counting = common::Counting { ground: &kobe, halvings: Default::default() };
         let mut rec = ResponseRecorder::new(Layout::of(model, 2), 4, None);
-        let outcome = seismic::solver::lockstep::integrate(&packed, &rule, &driver, &counting, n, &mut rec).unwrap();
+        let outcome =
+            seismic::solver::lockstep::integrate(&mut packed, &rule, &driver, &counting, n, &mut rec).unwrap();
         assert!(outcome.failures[0].is_none(), "{:?}", outcome.failures);
         let (fixed, fixed_halvings) = (rec.finish().0, counting.halvings.into_inner());
         let counting = common::Counting { ground: &kobe, halvings: Default::default() };
@@ -323,10 +325,10 @@ fn fixed_path<const N: usize>(
     n: usize,
     settings: &seismic::solver::NewmarkSettings,
 ) -> (seismic::solver::IntegrationStats, Peaks) {
-    let packed = seismic::model::Packed::<f64, N>::new(&[model]).unwrap();
+    let mut packed = seismic::model::Packed::<f64, N>::new(&[model]).unwrap();
     let mut rec = ResponseRecorder::new(Layout::of(model, 2), N, None);
     let outcome =
-        seismic::solver::lockstep::integrate(&packed, &settings.rule(), &settings.driver(), ground, n, &mut rec)
+        seismic::solver::lockstep::integrate(&mut packed, &settings.rule(), &settings.driver(), ground, n, &mut rec)
             .unwrap();
     assert!(outcome.failures[0].is_none(), "{:?}", outcome.failures);
     (outcome.stats, rec.finish().0)
@@ -414,11 +416,11 @@ fn newton_iterations_count_the_converged_solves_on_both_paths() {
     settings.newton.tolerance = 1e-12;
     let model = &structures(&s, &[1.0], Equations::Nonlinear)[0];
     let n = app::substeps(model, ground.dt_s(), None);
-    let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
+    let mut packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
     let counting = common::Counting { ground: &shifted, halvings: Default::default() };
     let mut rec = ResponseRecorder::new(Layout::of(model, 2), 4, None);
     let outcome =
-        seismic::solver::lockstep::integrate(&packed, &settings.rule(), &settings.driver(), &counting, n, &mut rec)
+        seismic::solver::lockstep::integrate(&mut packed, &settings.rule(), &settings.driver(), &counting, n, &mut rec)
             .unwrap();
     assert!(outcome.failures[0].is_none());
     let fixed = (outcome.stats, counting.halvings.into_inner());
@@ -499,6 +501,81 @@ fn bands_searched_together_equal_each_band_alone() {
             let alone = frf.band_peak(lo, hi, 40);
             assert_eq!(p.frequency_hz.to_bits(), alone.frequency_hz.to_bits(), "{lo}-{hi} Hz");
             assert_eq!(p.amplitude.to_bits(), alone.amplitude.to_bits(), "{lo}-{hi} Hz");
+        }
+    }
+}
+
+/// scenarios/yielding.toml (bilinear storeys, P-Delta, Rayleigh damping, a TMD), or the same
+/// building with Bouc-Wen storeys, and the first 8 s of its record (the strong shaking, where
+/// the storeys yield).
+fn yielding(model: &str) -> (Scenario, GroundMotion) {
+    let path = Path::new("scenarios/yielding.toml");
+    let text = std::fs::read_to_string(path).unwrap().replace("model = \"bilinear\"", &format!("model = \"{model}\""));
+    let s = Scenario::parse(&text, path).unwrap();
+    let whole = app::load_records(&s).unwrap().remove(0);
+    let samples = (8.0 / whole.dt_s()) as usize;
+    let ground = GroundMotion::new("elcentro_x2_8s", whole.dt_s(), whole.samples_m_s2()[..samples].to_vec()).unwrap();
+    (s, ground)
+}
+
+#[test]
+fn yielding_storeys_take_the_fixed_size_path_and_agree_with_the_general_driver() {
+    use seismic::metrics::StoreyRecorder;
+    for law in ["bilinear", "bouc-wen"] {
+        let (s, ground) = yielding(law);
+        let model = &structures(&s, &[1.0], Equations::Nonlinear)[0];
+        let packed = seismic::model::Packed::<f64, 4>::new(&[model]).unwrap();
+        assert!(packed.only_storeys_vary() && !packed.is_linear() && packed.storeys().count() == 3, "{law}");
+        let n = app::substeps(model, ground.dt_s(), s.analysis.step_s);
+        let mut fixed = (ResponseRecorder::new(Layout::of(model, 3), 4, None), StoreyRecorder::new(model, None));
+        let fixed_stats = app::simulate(model, &ground, n, &s.analysis, &mut fixed).unwrap();
+        let mut general = (ResponseRecorder::new(Layout::of(model, 3), 4, None), StoreyRecorder::new(model, None));
+        let general_stats =
+            Newmark::new(s.analysis.newmark).integrate(&mut model.clone(), &ground, n, &mut general).unwrap();
+        // The same Newton iterations; the answers differ by the eliminations' rounding only.
+        assert_eq!(fixed_stats, general_stats, "{law}");
+        let (fixed_peaks, general_peaks) = (fixed.0.finish().0, general.0.finish().0);
+        for (x, y) in fixed_peaks.displacement.iter().zip(&general_peaks.displacement) {
+            assert!((x / y - 1.0).abs() < 1e-9, "{law}: {x} against {y}");
+        }
+        let (fixed_storeys, general_storeys) = (fixed.1.finish().0, general.1.finish().0);
+        for (f, g) in fixed_storeys.iter().zip(&general_storeys) {
+            assert!(f.ductility.unwrap() > 1.0, "{law} storey {}: it yields", f.storey);
+            for (x, y, what) in [
+                (f.peak_drift_m, g.peak_drift_m, "peak drift"),
+                (f.peak_shear_n, g.peak_shear_n, "peak shear"),
+                (f.hysteretic_energy_j, g.hysteretic_energy_j, "work"),
+            ] {
+                assert!((x / y - 1.0).abs() < 1e-9, "{law} storey {} {what}: {x} against {y}", f.storey);
+            }
+            let scale = g.peak_drift_m;
+            assert!(
+                (f.residual_drift_m - g.residual_drift_m).abs() < 1e-9 * scale,
+                "{law} storey {} residual",
+                f.storey
+            );
+        }
+    }
+}
+
+#[test]
+fn yielding_designs_in_lanes_equal_each_design_run_alone() {
+    for law in ["bilinear", "bouc-wen"] {
+        let (s, ground) = yielding(law);
+        // A full group of four (or eight where the CPU has AVX-512) and a partial one.
+        let sets = match lanes::width() {
+            8 => vec![&[0.4, 0.6, 0.8, 1.0, 1.2, 1.5, 2.0, 2.5][..], &[0.7, 1.2, 3.0][..]],
+            _ => vec![&[1.0, 0.5, 1.5, 2.0][..], &[0.7, 1.2, 3.0][..]],
+        };
+        for scales in sets {
+            let models = structures(&s, scales, Equations::Nonlinear);
+            let refs: Vec<&Structure> = models.iter().collect();
+            let n = app::substeps(&models[0], ground.dt_s(), s.analysis.step_s);
+            let lanes = app::simulate_lanes(&refs, &ground, n, &s.analysis).unwrap().expect("the designs share lanes");
+            for (model, lane) in models.iter().zip(&lanes) {
+                let single = alone(model, &ground, n, &s.analysis).unwrap();
+                assert_eq!(lane.as_ref(), Some(&single), "{law} {scales:?}");
+            }
         }
     }
 }

@@ -115,14 +115,13 @@ struct Alone<'a, R> {
 impl<R: Recorder> WithDofs for Alone<'_, R> {
     type Output = Option<std::result::Result<IntegrationStats, IntegrationError>>;
     fn call<const N: usize>(self) -> Self::Output {
-        let packed = Packed::<f64, N>::new(&[self.model])?;
+        let mut packed = Packed::<f64, N>::new(&[self.model])?;
         Some(
-            lockstep::integrate(&packed, self.rule, self.settings, self.ground, self.substeps, self.recorder).and_then(
-                |outcome| match outcome.failures.into_iter().flatten().next() {
+            lockstep::integrate(&mut packed, self.rule, self.settings, self.ground, self.substeps, self.recorder)
+                .and_then(|outcome| match outcome.failures.into_iter().flatten().next() {
                     Some(e) => Err(e),
                     None => Ok(outcome.stats),
-                },
-            ),
+                }),
         )
     }
 }
@@ -169,9 +168,9 @@ impl<const N: usize> WithLanes for LanesOf<'_, N> {
     type Output = Option<std::result::Result<Vec<Option<Peaks>>, IntegrationError>>;
     fn call<T: Real>(self) -> Self::Output {
         let l = self.0;
-        let packed = Packed::<T, N>::new(l.models)?;
+        let mut packed = Packed::<T, N>::new(l.models)?;
         let mut rec = LanePeaks::<T>::new(Layout::of(l.models[0], l.response_floor), N);
-        Some(lockstep::integrate(&packed, l.rule, l.settings, l.ground, l.substeps, &mut rec).map(|outcome| {
+        Some(lockstep::integrate(&mut packed, l.rule, l.settings, l.ground, l.substeps, &mut rec).map(|outcome| {
             let peaks = rec.finish();
             (0..l.models.len()).map(|i| outcome.failures[i].is_none().then(|| peaks[i].clone())).collect()
         }))

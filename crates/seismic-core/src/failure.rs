@@ -87,3 +87,21 @@ pub(crate) fn check_state(time_s: f64, q: &[f64], v: &[f64]) -> Result<(), Integ
     }
     Ok(())
 }
+
+/// `e` as the collapse of the yielding storeys (Newton fails at every sub-step, or the drift
+/// runs away, once a storey has lost its stiffness), naming `critical`: the storey (1-based)
+/// furthest beyond its yield drift and that ratio, where the model has yielding storeys; `e`
+/// itself otherwise.
+pub(crate) fn collapse(e: IntegrationError, critical: Option<(usize, f64)>) -> IntegrationError {
+    let (time_s, detail) = match &e {
+        IntegrationError::Newton { time_s, failure, retries } => {
+            (*time_s, format!("Newton failed at every sub-step ({failure}, after {retries} step halvings)"))
+        }
+        IntegrationError::Diverged { time_s, .. } => (*time_s, "the drift left every physical bound".to_string()),
+        _ => return e,
+    };
+    match critical {
+        Some((storey, ductility)) => IntegrationError::Collapse { time_s, storey, ductility, detail },
+        None => e,
+    }
+}

@@ -7,6 +7,7 @@
 use super::device::{Attachment, Device, COEFFICIENTS};
 use super::devices::AnyDevice;
 use super::floors::{Floors, Mass};
+use super::storeys::YieldingStoreys;
 use super::structure::Structure;
 use super::system::{Model, StateRef, TangentWeights};
 use crate::lanes::Real;
@@ -32,6 +33,8 @@ pub struct Packed<T: Real, const N: usize> {
     stiffness: [[T; N]; N],
     damping: [[T; N]; N],
     devices: Vec<PackedDevice<T>>,
+    /// Every lane's yielding storeys, with their committed states (the model's history).
+    storeys: YieldingStoreys,
     linear: bool,
     /// The one DOF whose tangent row and column change with the state, where exactly one
     /// device is nonlinear (its own DOF; see [`Packed::varying_dof`]).
@@ -44,6 +47,7 @@ pub struct Packed<T: Real, const N: usize> {
 /// what lets them share lanes.
 fn same_layout(a: &Structure, b: &Structure) -> bool {
     a.floor_count() == b.floor_count()
+        && a.storey_laws().len() == b.storey_laws().len()
         && a.equations() == b.equations()
         && a.absorbers().len() == b.absorbers().len()
         && a.absorbers().iter().zip(b.absorbers()).all(|(x, y)| {
@@ -58,14 +62,13 @@ fn same_layout(a: &Structure, b: &Structure) -> bool {
 
 impl<T: Real, const N: usize> Packed<T, N> {
     /// Packs `designs`, one per lane (at most `T::LANES`; lanes beyond them repeat the first).
-    /// None unless every design has `N` DOFs and the layout of the first, lumped floor masses
-    /// and linear storeys (the fast case; a full mass matrix or yielding storeys take the
-    /// general model).
+    /// None unless every design has `N` DOFs, the layout of the first (yielding storeys or
+    /// not alike) and lumped floor masses (a full mass matrix takes the general model). Yielding
+    /// storeys start at rest.
     pub fn new(designs: &[&Structure]) -> Option<Self> {
         let first = *designs.first()?;
         let lumped: Vec<&[f64]> = designs.iter().map(|d| d.floor_mass().lumped()).collect::<Option<_>>()?;
         if designs.len() > T::LANES
-            || designs.iter().any(|d| d.has_history())
             || first.dof_count() != N
             || !designs.iter().all(|d| d.dof_count() == N && same_layout(first, d))
         {
@@ -92,18 +95,41 @@ impl<T: Real, const N: usize> Packed<T, N> {
                 }
             })
             .collect();
+        let storeys = YieldingStoreys::new(T::LANES, |l| design(l).storey_laws());
         let mut nonlinear = devices.iter().filter(|d| !d.kind.is_linear(d.at.equations));
-        let varying = match (nonlinear.next(), nonlinear.next()) {
-            (Some(d), None) => Some(d.at.own),
+        // A yielding storey's tangent lies in its floors' rows: no single row varies then.
+        let varying = match (nonlinear.next(), nonlinear.next(), storeys.count()) {
+            (Some(d), None, 0) => Some(d.at.own),
             _ => None,
         };
-        Some(Self { floors: nf, floor_masses_kg, stiffness, damping, devices, linear: first.is_linear(), varying })
+        let linear = first.is_linear();
+        Some(Self { floors: nf, floor_masses_kg, stiffness, damping, devices, storeys, linear, varying })
     }
 
-    /// True when every device's equations are linear: the tangent is then the same at every
-    /// state (for a given step).
+    /// True when every device's equations are linear and no storey yields: the tangent is then
+    /// the same at every state (for a given step).
     pub fn is_linear(&self) -> bool {
         self.linear
+    }
+
+    /// True when the only state-dependent terms are the yielding storeys' (every device
+    /// linear): the tangent then changes only where a storey's tangent does.
+    pub fn only_storeys_vary(&self) -> bool {
+        self.storeys.count() > 0 && self.devices.iter().all(|d| d.kind.is_linear(d.at.equations))
+    }
+
+    /// Every lane's yielding storeys and their committed states.
+    pub fn storeys(&self) -> &YieldingStoreys {
+        &self.storeys
+    }
+
+    /// Commits the yielding storeys of the lanes in `lanes` to the converged displacements `q`
+    /// (the floors first), m.
+    #[inline]
+    pub fn commit(&mut self, q: &[T; N], lanes: T::Mask) {
+        if self.storeys.count() > 0 {
+            self.storeys.commit(q, lanes);
+        }
     }
 
     /// The DOF whose tangent row and column are the only entries that change with the state,
@@ -151,9 +177,17 @@ impl<T: Real, const N: usize> Packed<T, N> {
         match k {
             Some((w, k)) => {
                 self.floor_tangent(w, k);
+                if self.storeys.count() > 0 {
+                    self.storeys.add_terms(s.q, Some(&mut r[..]), Some((w, &mut *k)));
+                }
                 self.device_terms(s, a_g, r, Some((w, k)), |_| true);
             }
-            None => self.device_terms(s, a_g, r, None, |_| false),
+            None => {
+                if self.storeys.count() > 0 {
+                    self.storeys.add_terms(s.q, Some(&mut r[..]), None::<(TangentWeights, &mut [[T; N]; N])>);
+                }
+                self.device_terms(s, a_g, r, None, |_| false)
+            }
         }
     }
 

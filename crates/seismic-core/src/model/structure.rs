@@ -9,7 +9,7 @@ use super::device::{check_device, Attachment, Coefficients, Device, Equations};
 use super::devices::{Absorber, AnyDevice};
 use super::floors::{Floors, Mass, Strided};
 use super::mass::FloorMass;
-use super::storeys::{StoreyLaw, StoreyState};
+use super::storeys::{StoreyLaw, StoreyState, YieldingStoreys};
 use super::system::{Energies, Model, StateRef, TangentWeights};
 use crate::error::{Error, Result};
 
@@ -25,10 +25,8 @@ pub struct Structure {
     damping: DMatrix<f64>,
     /// The building as given (its storey laws and P-Delta loads, which the absorbers change).
     building: Building,
-    /// Yielding storeys' laws, ground storey first (empty: linear storeys).
-    laws: Vec<StoreyLaw>,
-    /// Their committed states.
-    committed: Vec<StoreyState>,
+    /// Yielding storeys' laws and committed states (none: linear storeys).
+    storeys: YieldingStoreys,
     absorbers: Vec<Absorber>,
     /// Per device, where it sits (derived from `absorbers`; the hot loop's view).
     attachments: Vec<Attachment>,
@@ -100,15 +98,14 @@ impl Structure {
     pub fn new(building: &Building, absorbers: Vec<Absorber>, equations: Equations, gravity_m_s2: f64) -> Result<Self> {
         validate_all(&absorbers, building.storey_count(), gravity_m_s2)?;
         let attachments = attachments(&absorbers, building.storey_count(), equations, gravity_m_s2);
-        let laws = building.hysteresis().map(<[StoreyLaw]>::to_vec).unwrap_or_default();
+        let laws = building.hysteresis().unwrap_or_default();
         Ok(Self {
             floor_mass: building.mass().clone(),
             floor_influence: building.mass().influence(),
             stiffness: linear_stiffness(building, &absorbers, gravity_m_s2)?,
             damping: building.damping_matrix(),
             building: building.clone(),
-            committed: vec![StoreyState::default(); laws.len()],
-            laws,
+            storeys: YieldingStoreys::new(1, |_| laws),
             coefficients: coefficients(&absorbers, &attachments),
             attachments,
             absorbers,
@@ -141,8 +138,7 @@ impl Structure {
             stiffness,
             damping: self.damping.clone(),
             building: self.building.clone(),
-            laws: self.laws.clone(),
-            committed: vec![StoreyState::default(); self.laws.len()],
+            storeys: YieldingStoreys::new(1, |_| self.storey_laws()),
             gravity_m_s2: self.gravity_m_s2,
         })
     }
@@ -154,12 +150,12 @@ impl Structure {
 
     /// The yielding storeys' laws, ground storey first (empty for linear storeys).
     pub fn storey_laws(&self) -> &[StoreyLaw] {
-        &self.laws
+        self.storeys.laws(0)
     }
 
     /// True when a storey yields (its force depends on its history).
     pub fn has_history(&self) -> bool {
-        !self.laws.is_empty()
+        self.storeys.count() > 0
     }
 
     /// Number of floors.
@@ -210,7 +206,7 @@ impl Structure {
 
     /// True when every device's equations are linear (the exact solution applies).
     pub fn is_linear(&self) -> bool {
-        self.laws.is_empty() && self.devices().all(|(d, _)| d.is_linear(self.equations))
+        !self.has_history() && self.devices().all(|(d, _)| d.is_linear(self.equations))
     }
 
     /// Each device (statically dispatched) with its attachment.
@@ -253,36 +249,11 @@ impl Structure {
         self.with_floors(|f| f.tangent(w, &mut Strided { data: flat, stride: dofs }));
     }
 
-    /// Storey `i`'s drift (0-based) at displacements `q`, m.
-    fn drift(q: &[f64], i: usize) -> f64 {
-        if i == 0 {
-            q[0]
-        } else {
-            q[i] - q[i - 1]
-        }
-    }
-
-    /// Adds the yielding storeys' forces (into `r`) and tangents (into `k`), each evaluated
-    /// from its committed state at the trial drift of `q`.
-    fn storey_terms(&self, q: &[f64], mut r: Option<&mut [f64]>, mut k: Option<(TangentWeights, &mut DMatrix<f64>)>) {
-        for (i, (law, c)) in self.laws.iter().zip(&self.committed).enumerate() {
-            let t = law.trial(c, Self::drift(q, i));
-            if let Some(r) = r.as_deref_mut() {
-                r[i] += t.force_n;
-                if i > 0 {
-                    r[i - 1] -= t.force_n;
-                }
-            }
-            if let Some((w, k)) = k.as_mut() {
-                let kt = w.stiffness * t.tangent_n_per_m;
-                k[(i, i)] += kt;
-                if i > 0 {
-                    k[(i - 1, i - 1)] += kt;
-                    k[(i - 1, i)] -= kt;
-                    k[(i, i - 1)] -= kt;
-                }
-            }
-        }
+    /// Adds the yielding storeys' forces (into `r`, when given) and tangents (into `k`), each
+    /// evaluated from its committed state at the trial drift of `q`.
+    fn storey_tangent(&self, q: &[f64], r: Option<&mut [f64]>, w: TangentWeights, k: &mut DMatrix<f64>) {
+        let dofs = k.nrows();
+        self.storeys.add_terms(q, r, Some((w, &mut Strided { data: k.as_mut_slice(), stride: dofs })));
     }
 
     /// Adds every device's residual rows (into `r`) and tangent entries (into `k`).
@@ -306,37 +277,33 @@ impl Model for Structure {
     }
 
     fn commit(&mut self, s: StateRef) {
-        for (i, (law, c)) in self.laws.iter().zip(&mut self.committed).enumerate() {
-            let d = Self::drift(s.q, i);
-            *c = c.committed(d, law.trial(c, d));
-        }
+        self.storeys.commit(s.q, true);
     }
 
     fn storeys(&self) -> &[StoreyState] {
-        &self.committed
+        self.storeys.committed(0)
     }
 
     fn critical_storey(&self, q: &[f64]) -> Option<(usize, f64)> {
-        let ductility = |i: usize| (Self::drift(q, i) / self.laws[i].yield_drift_m()).abs();
-        (0..self.laws.len()).map(|i| (i + 1, ductility(i))).max_by(|a, b| a.1.total_cmp(&b.1))
+        self.storeys.critical(0, q)
     }
 
     fn residual(&self, s: StateRef, a_g: f64, r: &mut [f64]) {
         self.floor_residual(s, a_g, r);
-        self.storey_terms(s.q, Some(r), None);
+        self.storeys.add_terms(s.q, Some(r), None::<(TangentWeights, &mut Strided<&mut [f64]>)>);
         self.device_terms(s, a_g, Some(r), None);
     }
 
     fn tangent(&self, s: StateRef, a_g: f64, w: TangentWeights, k: &mut DMatrix<f64>) {
         self.floor_tangent(w, k);
-        self.storey_terms(s.q, None, Some((w, k)));
+        self.storey_tangent(s.q, None, w, k);
         self.device_terms(s, a_g, None, Some((w, k)));
     }
 
     fn residual_and_tangent(&self, s: StateRef, a_g: f64, w: TangentWeights, r: &mut [f64], k: &mut DMatrix<f64>) {
         self.floor_residual(s, a_g, r);
         self.floor_tangent(w, k);
-        self.storey_terms(s.q, Some(r), Some((w, k)));
+        self.storey_tangent(s.q, Some(r), w, k);
         self.device_terms(s, a_g, Some(r), Some((w, k)));
     }
 

@@ -21,7 +21,7 @@ use super::excitation::Excitation;
 use super::rule::{newmark_weights, AlphaFamily, IntegrationRule};
 use super::transient::DriverSettings;
 use crate::failure::NewtonFailure;
-use crate::failure::{out_of_bounds, IntegrationError, DIVERGENCE_LIMIT};
+use crate::failure::{collapse, out_of_bounds, IntegrationError, DIVERGENCE_LIMIT};
 use crate::lanes::{Mask, Real};
 use crate::model::{Packed, StateRef, TangentWeights};
 
@@ -219,6 +219,16 @@ impl<T: Real, const N: usize> Condensed<T, N> {
     }
 }
 
+/// True when `a` and `b` are equal in every entry and lane (a NaN in either: not equal).
+#[inline(always)]
+fn same<T: Real, const N: usize>(a: &[[T; N]; N], b: &[[T; N]; N]) -> bool {
+    let mut equal = <T::Mask as Mask>::uniform(true);
+    for (x, y) in a.iter().flatten().zip(b.iter().flatten()) {
+        equal = equal & x.equals(*y);
+    }
+    equal.every()
+}
+
 /// `a` where it is greater than `b`, else `b`, lanewise (`b` where `a` is NaN).
 #[inline(always)]
 fn larger<T: Real>(a: T, b: T) -> T {
@@ -301,12 +311,16 @@ impl<T: Real> Constants<T> {
 
 /// A rule of the Newmark family over a packed model with the driver's settings.
 struct Stepper<'m, T: Real, const N: usize, const LINEAR: bool, const WEIGHTED: bool> {
-    model: &'m Packed<T, N>,
+    model: &'m mut Packed<T, N>,
     rule: &'m AlphaFamily,
     settings: &'m DriverSettings,
     /// The last factors, and for a linear model the step (its bits) they belong to.
     factors: Factors<T, N>,
     cached: Option<u64>,
+    /// Where only yielding storeys vary ([`Packed::only_storeys_vary`]), the tangent the last
+    /// factors are of (with `cached`, its step): a tangent equal to it in every lane and entry
+    /// (a bilinear storey's tangent is `k` or `b k`, so most steps repeat it) reuses them.
+    factored: Option<[[T; N]; N]>,
     /// For a nonlinear model with one varying DOF, the tangent condensed onto it (used in
     /// place of `factors`).
     condensed: Option<Condensed<T, N>>,
@@ -394,8 +408,15 @@ impl<T: Real, const N: usize, const LINEAR: bool, const WEIGHTED: bool> Stepper<
                 }
                 return singular | condensed.condense(k);
             }
+            if let Some(last) = &mut self.factored {
+                if self.cached == Some(c.step_s.to_bits()) && same(last, k) {
+                    return <T::Mask as Mask>::uniform(false);
+                }
+                *last = *k;
+            }
             let (f, singular) = Factors::new(k);
             self.factors = f;
+            self.cached = (!singular.some()).then_some(c.step_s.to_bits());
             return singular;
         }
         if self.cached == Some(c.step_s.to_bits()) {
@@ -498,7 +519,7 @@ impl<T: Real, const N: usize, const LINEAR: bool, const WEIGHTED: bool> Stepper<
 /// copy for `Avx8`; else the default build's. The copies do the same operations (on wider
 /// registers, or in the three-operand encoding for one design), so give the same bits.
 pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
-    model: &Packed<T, N>,
+    model: &mut Packed<T, N>,
     rule: &AlphaFamily,
     settings: &DriverSettings,
     excitation: &E,
@@ -535,7 +556,7 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
-    model: &Packed<T, N>,
+    model: &mut Packed<T, N>,
     rule: &AlphaFamily,
     settings: &DriverSettings,
     excitation: &E,
@@ -550,7 +571,7 @@ fn integrate_avx2<T: Real, const N: usize, E: Excitation + ?Sized>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx2")]
 fn integrate_avx512<T: Real, const N: usize, E: Excitation + ?Sized>(
-    model: &Packed<T, N>,
+    model: &mut Packed<T, N>,
     rule: &AlphaFamily,
     settings: &DriverSettings,
     excitation: &E,
@@ -565,7 +586,7 @@ fn integrate_avx512<T: Real, const N: usize, E: Excitation + ?Sized>(
 /// has no tangent code in it and Newmark's no weighted state.
 #[inline(always)]
 fn step_either<T: Real, const N: usize, E: Excitation + ?Sized>(
-    model: &Packed<T, N>,
+    model: &mut Packed<T, N>,
     rule: &AlphaFamily,
     settings: &DriverSettings,
     excitation: &E,
@@ -588,7 +609,7 @@ fn step_either<T: Real, const N: usize, E: Excitation + ?Sized>(
 /// The step loop of [`integrate`], inlined into each of its copies; `LINEAR` as the model is.
 #[inline(always)]
 fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: bool, const WEIGHTED: bool>(
-    model: &Packed<T, N>,
+    model: &mut Packed<T, N>,
     rule: &AlphaFamily,
     settings: &DriverSettings,
     excitation: &E,
@@ -607,15 +628,19 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
         }
     }
     let mut stopped = singular;
+    record_storeys(model, recorder);
     recorder.commit(0.0, a_g0, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
     let constants = Constants::new(h, rule);
+    let (factored, condensed) =
+        (model.only_storeys_vary().then_some([zero; N]), model.varying_dof().map(Condensed::new));
     let mut stepper = Stepper::<T, N, LINEAR, WEIGHTED> {
         model,
         rule,
         settings,
         cached: None,
+        factored,
         factors: Factors { lu: [zero; N], inverse_pivots: zero },
-        condensed: model.varying_dof().map(Condensed::new),
+        condensed,
         constants,
         why: T::per_lane(None),
     };
@@ -630,16 +655,46 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
         let failed = run.advance(&mut stepper, &mut st, span, !stopped);
         let t1 = k as f64 * h;
         let diverged = check_state(t1, &st, &mut run.failures, stopped | failed);
+        if diverged.some() && stepper.model.storeys().count() > 0 {
+            name_collapse(stepper.model, diverged, &st.q0, &mut run.failures);
+        }
         stopped = stopped | failed | diverged;
         if k % crate::interrupt::CHECK_EVERY == 0 && crate::interrupt::requested() {
             return Err(IntegrationError::Interrupted { time_s: t1 });
         }
         rest_stopped(stopped, &mut st);
+        record_storeys(stepper.model, recorder);
         recorder.commit(t1, a_g1, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
         run.stats.steps += 1;
         a_g0 = a_g1;
     }
     Ok(Outcome { stats: run.stats, failures: run.failures })
+}
+
+/// Shows one design's yielding storeys as committed to `recorder` ([`Recorder::commit_storeys`]),
+/// where it has any; several designs in lanes show theirs through the displacements alone.
+#[inline(always)]
+fn record_storeys<T: Real, const N: usize>(model: &Packed<T, N>, recorder: &mut impl Recorder<T>) {
+    if T::LANES == 1 && model.storeys().count() > 0 {
+        recorder.commit_storeys(model.storeys().committed(0));
+    }
+}
+
+/// Turns the failures of the lanes in `lanes` into the collapse of their storeys
+/// ([`IntegrationError::Collapse`]), naming the storey furthest beyond its yield drift at the
+/// displacements `q` of the failure.
+#[cold]
+fn name_collapse<T: Real, const N: usize>(
+    model: &Packed<T, N>,
+    lanes: T::Mask,
+    q: &[T; N],
+    failures: &mut [Option<IntegrationError>],
+) {
+    for (l, f) in failures.iter_mut().enumerate().filter(|(l, _)| lanes.holds(*l)) {
+        if let Some(e) = f.take() {
+            *f = Some(collapse(e, model.storeys().critical(l, q)));
+        }
+    }
 }
 
 /// Puts stopped lanes at rest, so that their numbers stay harmless while the others go on.
@@ -757,8 +812,13 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
                     *f = Some(IntegrationError::Newton { time_s: span.t0 + h, failure, retries: span.depth });
                 }
             }
+            if stepper.model.storeys().count() > 0 {
+                name_collapse(stepper.model, failed, &q1, &mut self.failures);
+            }
         }
-        // The lanes that converged commit; failed ones are stopped by the caller.
+        // The lanes that converged commit (their storeys too); failed ones are stopped by the
+        // caller.
+        stepper.model.commit(&q1, active & !failed);
         st.q0 = q1;
         std::mem::swap(&mut st.v0, &mut st.v1);
         std::mem::swap(&mut st.a0, &mut st.a1);

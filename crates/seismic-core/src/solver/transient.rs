@@ -9,7 +9,7 @@ use super::analysis::{accelerations, check_interrupt, IntegrationStats, Recorder
 use super::excitation::Excitation;
 use super::newton::{self, NewtonSettings, NewtonWork, NonlinearSystem};
 use super::rule::{IntegrationRule, StepState};
-use crate::failure::{check_state, IntegrationError};
+use crate::failure::{check_state, collapse, IntegrationError};
 use crate::model::{Model, StateRef};
 
 /// Driver settings: the Newton settings of each step and how often a failed step may be halved.
@@ -51,30 +51,13 @@ pub fn integrate<M: Model, R: IntegrationRule + ?Sized, E: Excitation + ?Sized>(
         let t0 = (k - 1) as f64 * h;
         driver.advance(&mut step, &mut work, &mut q1, t0, h, (previous, a_g1), 0, &mut stats)?;
         let t1 = k as f64 * h;
-        check_state(t1, &step.st.q0, &step.st.v0).map_err(|e| collapse(&*step.model, &step.st.q0, e))?;
+        check_state(t1, &step.st.q0, &step.st.v0).map_err(|e| collapse(e, step.model.critical_storey(&step.st.q0)))?;
         check_interrupt(k, t1)?;
         record(&*step.model, recorder, t1, a_g1, &step.st);
         stats.steps += 1;
         previous = a_g1;
     }
     Ok(stats)
-}
-
-/// `e` as the collapse of the model's storeys where they yield (Newton fails at every
-/// sub-step, or the drift runs away, once a storey has lost its stiffness), naming the storey
-/// furthest beyond its yield drift at displacements `q`; `e` itself otherwise.
-fn collapse<M: Model>(model: &M, q: &[f64], e: IntegrationError) -> IntegrationError {
-    let (time_s, detail) = match &e {
-        IntegrationError::Newton { time_s, failure, retries } => {
-            (*time_s, format!("Newton failed at every sub-step ({failure}, after {retries} step halvings)"))
-        }
-        IntegrationError::Diverged { time_s, .. } => (*time_s, "the drift left every physical bound".to_string()),
-        _ => return e,
-    };
-    match model.critical_storey(q) {
-        Some((storey, ductility)) => IntegrationError::Collapse { time_s, storey, ductility, detail },
-        None => e,
-    }
 }
 
 /// Shows the committed state `st` at `t_s` under `a_g` to `recorder`, the model's yielding
@@ -187,7 +170,7 @@ impl<E: Excitation + ?Sized> Driver<'_, E> {
             Err(failure) if depth >= self.settings.max_halvings => {
                 let time_s = t0 + h;
                 let newton = IntegrationError::Newton { time_s, failure, retries: depth };
-                Err(collapse(&*step.model, q1, newton))
+                Err(collapse(newton, step.model.critical_storey(q1)))
             }
             Err(_) => {
                 if depth == 0 {

@@ -8,11 +8,13 @@
 mod bilinear;
 mod bouc_wen;
 pub(crate) mod state;
+mod yielding;
 
 pub use bilinear::Bilinear;
 pub use bouc_wen::{BoucWen, DEFAULT_BETA, DEFAULT_EXPONENT, DEFAULT_GAMMA};
 
 pub use state::{StoreyState, Trial};
+pub use yielding::YieldingStoreys;
 
 use crate::error::Invalid;
 
