@@ -6,7 +6,7 @@
 //! does exactly the arithmetic of its design stepped alone.
 
 use super::state::{StoreyState, Trial};
-use super::StoreyLaw;
+use super::law::StoreyLaw;
 use crate::lanes::{Mask, Real};
 use crate::model::floors::ColumnsMut;
 use crate::model::system::TangentWeights;
