@@ -6,6 +6,7 @@ acceleration with Newton iterations, and written to tests/data/opensees/inelasti
 
     pip install openseespy numpy   (Debian: apt-get install libblas3 liblapack3)
     python3 peer/opensees_inelastic.py [--out tests/data/opensees/inelastic.json]
+    python3 peer/opensees_inelastic.py --time target/opensees_inelastic_time.json   (speed only)
 
 Modelling (the conventions seismic states in docs/src/inelastic.md):
 - storey i is a zeroLength element between floor i-1 and floor i (the ground is node 0), with
@@ -22,6 +23,8 @@ import argparse
 import json
 import math
 import os
+import statistics
+import time
 
 import numpy as np
 import openseespy.opensees as ops
@@ -71,8 +74,8 @@ def storey_material(tag, law, k, fy, r, bw):
         ops.uniaxialMaterial("BoucWen", tag, r, k, n, gamma / uy ** n, beta / uy ** n, 1.0, 0.0, 0.0, 0.0, 1e-12, 50)
 
 
-def analyse(case, dt, acc):
-    """Runs one case; returns roof peak, per-storey peak drift, peak force and work (trapezoid)."""
+def build(case, dt, acc):
+    """Builds one case's model and transient analysis in OpenSees; returns the storey count."""
     m, k = case["floor_masses_kg"], case["storey_stiffness_n_per_m"]
     n = len(m)
     law, fy, r = case["law"], case.get("yield_force_n", [0.0] * n), case.get("post_yield_ratio", [0.0] * n)
@@ -126,6 +129,13 @@ def analyse(case, dt, acc):
     ops.algorithm("Newton")
     ops.integrator("Newmark", 0.5, 0.25)
     ops.analysis("Transient")
+    return n
+
+
+def analyse(case, dt, acc):
+    """Runs one case; returns roof peak, per-storey peak drift, peak force and work (trapezoid)."""
+    n = build(case, dt, acc)
+    law, k = case["law"], case["storey_stiffness_n_per_m"]
     sub = 10
     hstep = dt / sub
     steps = (len(acc) - 1) * sub
@@ -161,10 +171,43 @@ def den_hartog_tmd(m, k, mu):
     return dict(mass_kg=md, stiffness_n_per_m=md * wd * wd, damping_ns_per_m=2 * zeta * md * wd)
 
 
+def time_per_step(case, dt, acc, repeats):
+    """Median wall time of ops.analyze per step (ns) of one case at a tenth of the record's
+    step, in one call and without recording (OpenSees at its fastest)."""
+    times = []
+    for _ in range(repeats):
+        build(case, dt, acc)
+        steps = (len(acc) - 1) * 10
+        start = time.perf_counter()
+        assert ops.analyze(steps, dt / 10) == 0
+        times.append((time.perf_counter() - start) / steps)
+        ops.wipe()
+    return 1e9 * statistics.median(times), steps
+
+
+def time_cases(path, out, repeats):
+    """Times the case benches/inelastic.rs runs (three_bilinear_tmd of the references at
+    `path`) with bilinear, Bouc-Wen and linear storeys, as that benchmark varies it."""
+    dt, acc = read_chopra()
+    case = json.load(open(path))["cases"]["three_bilinear_tmd"]
+    result = {}
+    for label, law in [("bilinear", "bilinear"), ("bouc_wen", "bouc-wen"), ("linear", "linear")]:
+        c = dict(case, law=law, exponent=2.0, beta=0.5, gamma=0.5)
+        ns, steps = time_per_step(c, dt, [a * c["scale"] for a in acc], repeats)
+        result[label] = dict(ns_per_step_median=ns, steps=steps, step_s=dt / 10)
+        print(f"OpenSeesPy, 3-storey {law} + TMD: {ns:.0f} ns/step (median of {repeats}, {steps} steps)")
+    with open(out, "w") as f:
+        json.dump(result, f, indent=1)
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--out", default=os.path.join(HERE, "..", "tests", "data", "opensees", "inelastic.json"))
+    parser.add_argument("--time", metavar="JSON", help="time the benchmark's case instead, writing JSON")
+    parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
+    if args.time:
+        return time_cases(args.out, args.time, args.repeats)
     dt, acc = read_chopra()
     cases = {}
 

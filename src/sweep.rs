@@ -57,6 +57,16 @@ pub struct SweepRow {
     /// Largest stroke of absorber #1's kind (degrees for an angle, else m), under that kind's
     /// key in the table (`max_pendulum_angle_deg`).
     pub max_stroke: Option<f64>,
+    /// Largest storey ductility (peak drift over yield drift, -) with the absorbers; empty for
+    /// linear storeys.
+    pub peak_ductility: Option<f64>,
+    /// The same without them (-).
+    pub peak_ductility_uncontrolled: Option<f64>,
+    /// Largest |residual drift| over the storeys with the absorbers, m; empty for linear
+    /// storeys.
+    pub residual_drift_m: Option<f64>,
+    /// The same without them, m.
+    pub residual_drift_uncontrolled_m: Option<f64>,
     /// The design's FRF cost (paper Eq. 16).
     pub frf_cost: Option<f64>,
     /// `ok`, or the error that stopped this row.
@@ -173,6 +183,10 @@ fn blank_row(scenario: &Scenario, point: &SweepPoint, method: TuningName, record
         peak_response_m: None,
         peak_response_uncontrolled_m: None,
         max_stroke: None,
+        peak_ductility: None,
+        peak_ductility_uncontrolled: None,
+        residual_drift_m: None,
+        residual_drift_uncontrolled_m: None,
         frf_cost: None,
         status: "ok".into(),
         j1_error_estimate: None,
@@ -227,6 +241,10 @@ fn run_jobs(
                                 r.peak_response_m = Some(s.peak_m);
                                 r.peak_response_uncontrolled_m = Some(s.peak_uncontrolled_m);
                                 r.max_stroke = s.max_stroke;
+                                r.peak_ductility = s.peak_ductility;
+                                r.peak_ductility_uncontrolled = s.peak_ductility_uncontrolled;
+                                r.residual_drift_m = s.residual_drift_m;
+                                r.residual_drift_uncontrolled_m = s.residual_drift_uncontrolled_m;
                                 r.j1_error_estimate = s.j1_error_estimate;
                                 r.warnings = s.warnings.join("; ");
                             }

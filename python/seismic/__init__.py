@@ -45,10 +45,12 @@ __all__ = [
     "DesignResult",
     "FrfResult",
     "IdentifyResult",
+    "PushoverResult",
     "run",
     "design",
     "frf",
     "sweep",
+    "pushover",
     "spectrum",
     "identify",
     "SeismicError",
@@ -475,6 +477,27 @@ def identify(scenario: Scenario, measured: "str | os.PathLike[str]") -> Identify
     summary, table, notes = _seismic.identify(_scenario(scenario), os.fspath(measured))
     _warn(notes, "identify")
     return IdentifyResult(json.loads(summary), _frame(table))
+
+
+class PushoverResult(_Fields):
+    """What :func:`pushover` computed: the fields of ``pushover.json`` as attributes
+    (``peak_base_shear_n``, ``roof_displacement_at_peak_m``, ...) and the capacity curve
+    ``curve`` (``pushover.csv``: ``roof_displacement_m``, ``base_shear_n``, ``drift1_m`` ...)."""
+
+    def __init__(self, summary: Dict[str, Any], curve: pd.DataFrame):
+        super().__init__(summary)
+        self.curve = curve
+
+    def to_pandas(self) -> pd.DataFrame:
+        """The capacity curve (``pushover.csv``)."""
+        return self.curve
+
+
+def pushover(scenario: Scenario) -> PushoverResult:
+    """``seismic pushover``: static pushover of the bare building by the scenario's
+    ``[pushover]`` (P-Delta included), displacement-controlled on the roof. Reads no records."""
+    summary, curve = _seismic.pushover(_scenario(scenario))
+    return PushoverResult(json.loads(summary), _frame(curve))
 
 
 def sweep(scenario: Scenario, records: "Optional[Iterable[Record]]" = None, progress: Optional[Progress] = None) -> pd.DataFrame:

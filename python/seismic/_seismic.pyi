@@ -76,5 +76,8 @@ def spectrum(scenario: Scenario, records: Optional[List[Record]] = None) -> str:
 def identify(scenario: Scenario, measured: str) -> Tuple[str, str, List[str]]:
     """(identify.json, amplitude_ratio.csv, warnings)."""
 
+def pushover(scenario: Scenario) -> Tuple[str, str]:
+    """(pushover.json, pushover.csv)."""
+
 def sweep(scenario: Scenario, records: Optional[List[Record]] = None, progress: Progress = None) -> Tuple[str, int, int]:
     """(j1_table.csv text, failed rows, rows)."""

@@ -454,6 +454,18 @@ fn identify(py: Python<'_>, scenario: &Scenario, measured: PathBuf) -> PyResult<
     Ok((utf8(json)?, utf8(csv)?, warnings))
 }
 
+/// `seismic pushover`: (pushover.json, pushover.csv). Reads no records.
+#[pyfunction]
+fn pushover(py: Python<'_>, scenario: &Scenario) -> PyResult<(String, String)> {
+    let s = scenario.inner.clone();
+    let result = interruptible(py, None, move |_| {
+        let r = seismic::app::pushover(&s)?;
+        Ok::<_, Error>((seismic::output::pushover_json(&r)?, seismic::output::pushover_csv(&r)?))
+    })?;
+    let (json, csv) = result.map_err(to_py)?;
+    Ok((utf8(json)?, utf8(csv)?))
+}
+
 /// `seismic sweep`: (j1_table.csv text, failed rows, rows).
 #[pyfunction]
 #[pyo3(signature = (scenario, records=None, progress=None))]
@@ -507,5 +519,6 @@ fn _seismic(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(identify, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(pushover, m)?)?;
     Ok(())
 }

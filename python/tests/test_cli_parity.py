@@ -110,3 +110,24 @@ def test_design_frf_and_spectrum_equal_the_cli_files(cli, repo, tmp_path):
     pd.testing.assert_frame_equal(
         seismic.spectrum(scenario), read_csv(tmp_path / "spectrum" / "spectrum.csv"), check_exact=True
     )
+
+
+def test_pushover_and_yielding_storeys_equal_the_cli_files(cli, repo, tmp_path):
+    # The yielding example: its capacity curve, and each record's storeys and energy balance.
+    scenario = seismic.Scenario.load(repo / "scenarios" / "yielding.toml")
+    cli("pushover", "scenarios/yielding.toml", "--out", tmp_path / "pushover")
+    push = seismic.pushover(scenario)
+    expected = json.loads((tmp_path / "pushover" / "pushover.json").read_text())
+    for key in ("peak_base_shear_n", "roof_displacement_at_peak_m"):
+        assert getattr(push, key) == expected[key], key
+    curve = read_csv(tmp_path / "pushover" / "pushover.csv")
+    assert list(push.curve.columns) == list(curve.columns)
+    assert push.curve.columns[:3].tolist() == ["roof_displacement_m", "base_shear_n", "drift1_m"]
+    np.testing.assert_array_equal(push.curve.to_numpy(), curve.to_numpy())
+
+    cli("run", "scenarios/yielding.toml", "--out", tmp_path / "run")
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())["records"][0]
+    record = seismic.run(scenario).record("elcentro_x2")
+    for key in ("storeys", "storeys_uncontrolled", "energy"):
+        assert getattr(record, key) == summary[key], key
+    assert record.storeys[0]["ductility"] > 1.0

@@ -16,6 +16,16 @@ pub struct Sample {
     pub peak_uncontrolled_m: f64,
     /// Largest stroke of absorber #1's kind (degrees for an angle, else m; None without absorbers).
     pub max_stroke: Option<f64>,
+    /// Largest storey ductility (peak drift over yield drift, -) with the absorbers and
+    /// without them; None for linear storeys.
+    pub peak_ductility: Option<f64>,
+    /// See [`Sample::peak_ductility`].
+    pub peak_ductility_uncontrolled: Option<f64>,
+    /// Largest |residual drift| over the storeys (the drift at the end of the run), m, with
+    /// the absorbers and without them; None for linear storeys.
+    pub residual_drift_m: Option<f64>,
+    /// See [`Sample::residual_drift_m`].
+    pub residual_drift_uncontrolled_m: Option<f64>,
     /// Estimated relative step error of J1 and the peaks (None when not estimated).
     pub j1_error_estimate: Option<f64>,
     /// What makes this result doubtful, in words.
@@ -102,7 +112,12 @@ impl<'a> J1Evaluator<'a> {
         ));
         let record = &self.records[i];
         warnings.extend(crate::plausibility::record_warnings(record, a.step_s, record.dt_s() / c.substeps as f64));
+        let yielding = YieldMeasures::of(self.bare);
         Ok(Sample {
+            peak_ductility: yielding.peak_ductility(peaks),
+            peak_ductility_uncontrolled: yielding.peak_ductility(uncontrolled),
+            residual_drift_m: yielding.residual_drift_m(peaks),
+            residual_drift_uncontrolled_m: yielding.residual_drift_m(uncontrolled),
             j1: peaks.response_m() / uncontrolled.response_m(),
             peak_m: peaks.response_m(),
             peak_uncontrolled_m: uncontrolled.response_m(),
@@ -175,5 +190,26 @@ impl<'a> J1Evaluator<'a> {
     pub fn mean_j1(&self, absorbers: &[Absorber]) -> f64 {
         let each: Result<Vec<f64>> = (0..self.records.len()).into_par_iter().map(|i| self.j1(absorbers, i)).collect();
         each.map_or(f64::NAN, |v| v.iter().sum::<f64>() / self.records.len() as f64)
+    }
+}
+
+/// What a sweep reports of yielding storeys: each storey's yield drift `f_y / k` (m), ground
+/// storey first; empty for linear storeys.
+struct YieldMeasures(Vec<f64>);
+
+impl YieldMeasures {
+    fn of(bare: &Structure) -> Self {
+        Self(bare.storey_laws().iter().map(|l| l.yield_drift_m()).collect())
+    }
+
+    /// Largest peak drift over yield drift, -.
+    fn peak_ductility(&self, p: &Peaks) -> Option<f64> {
+        let ratios = p.drift_m.iter().zip(&self.0).map(|(d, y)| d / y);
+        (!self.0.is_empty()).then(|| ratios.fold(0.0, f64::max))
+    }
+
+    /// Largest |residual drift| over the storeys, m.
+    fn residual_drift_m(&self, p: &Peaks) -> Option<f64> {
+        (!self.0.is_empty()).then(|| p.residual_drift_m.iter().fold(0.0, |m: f64, d| m.max(d.abs())))
     }
 }

@@ -97,6 +97,10 @@ mod tests {
             frf_cost: Some(3.3),
             status: status.into(),
             j1_error_estimate: Some(1e-4),
+            peak_ductility: None,
+            peak_ductility_uncontrolled: None,
+            residual_drift_m: None,
+            residual_drift_uncontrolled_m: None,
             warnings: String::new(),
             source: String::new(),
         }

@@ -13,7 +13,7 @@ use crate::sweep::SweepRow;
 
 /// The columns of `j1_table.csv` as [`SweepRow`] names them; three are renamed per scenario
 /// (see [`SweepColumns`]).
-const FIELDS: [&str; 16] = [
+const FIELDS: [&str; 20] = [
     "point",
     "line",
     "record",
@@ -25,6 +25,10 @@ const FIELDS: [&str; 16] = [
     "peak_response_m",
     "peak_response_uncontrolled_m",
     "max_stroke",
+    "peak_ductility",
+    "peak_ductility_uncontrolled",
+    "residual_drift_m",
+    "residual_drift_uncontrolled_m",
     "frf_cost",
     "status",
     "j1_error_estimate",

@@ -36,6 +36,9 @@ pub struct Peaks {
     pub floor_absolute_acceleration_m_s2: Vec<f64>,
     /// max |x_j - x_{j-1}| per storey, m.
     pub drift_m: Vec<f64>,
+    /// `x_j - x_{j-1}` per storey at the last committed step, m (signed): the residual drift
+    /// once the motion has died out (`free_vibration_s`).
+    pub residual_drift_m: Vec<f64>,
     /// RMS of the response-floor displacement, m.
     pub rms_response_m: f64,
     /// Per device, its largest |stroke| (m, or rad for an angle: see [`Peaks::absorber_measures`]).
@@ -136,6 +139,8 @@ struct PeakTracker<T> {
     floor_acceleration_m_s2: Vec<T>,
     /// max |x_j − x_{j−1}| per storey, m.
     drift_m: Vec<T>,
+    /// `x_j − x_{j−1}` per storey at the last commit, m.
+    last_drift_m: Vec<T>,
     /// Per device, max |stroke| (m or rad) and max |velocity| of its own DOF.
     stroke: Vec<T>,
     velocity: Vec<T>,
@@ -158,6 +163,7 @@ impl<T: Real> PeakTracker<T> {
             displacement: zeros(dofs),
             floor_acceleration_m_s2: zeros(layout.floors),
             drift_m: zeros(layout.floors),
+            last_drift_m: zeros(layout.floors),
             stroke: zeros(devices),
             velocity: zeros(devices),
             sum_sq: T::splat(0.0),
@@ -173,9 +179,10 @@ impl<T: Real> PeakTracker<T> {
         let nf = layout.floors;
         let a_g = T::splat(a_g);
         let mut below = T::splat(0.0);
-        let floors = self.drift_m.iter_mut().zip(self.floor_acceleration_m_s2.iter_mut());
-        for ((drift, acc), (&x, &a)) in floors.zip(s.q[..nf].iter().zip(&s.a[..nf])) {
-            raise(drift, (x - below).abs());
+        let floors = self.drift_m.iter_mut().zip(&mut self.last_drift_m).zip(self.floor_acceleration_m_s2.iter_mut());
+        for (((drift, last), acc), (&x, &a)) in floors.zip(s.q[..nf].iter().zip(&s.a[..nf])) {
+            *last = x - below;
+            raise(drift, last.abs());
             raise(acc, (a + a_g).abs());
             below = x;
         }
@@ -196,6 +203,7 @@ impl<T: Real> PeakTracker<T> {
             displacement: lane(&self.displacement),
             floor_absolute_acceleration_m_s2: lane(&self.floor_acceleration_m_s2),
             drift_m: lane(&self.drift_m),
+            residual_drift_m: lane(&self.last_drift_m),
             rms_response_m: (self.sum_sq.lane(l) / self.count.max(1) as f64).sqrt(),
             absorber_stroke: lane(&self.stroke),
             absorber_velocity: lane(&self.velocity),

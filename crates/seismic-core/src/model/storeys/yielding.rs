@@ -5,8 +5,8 @@
 //! ([`Packed`](crate::model::Packed)). A lane evaluates its laws on its own drift alone, so it
 //! does exactly the arithmetic of its design stepped alone.
 
-use super::state::{StoreyState, Trial};
 use super::law::StoreyLaw;
+use super::state::{StoreyState, Trial};
 use crate::lanes::{Mask, Real};
 use crate::model::floors::ColumnsMut;
 use crate::model::system::TangentWeights;
