@@ -579,3 +579,31 @@ fn yielding_designs_in_lanes_equal_each_design_run_alone() {
         }
     }
 }
+
+#[test]
+fn yielding_storeys_under_hht_alpha_agree_with_the_general_driver() {
+    // HHT-α evaluates the residual inside the step and commits the storeys at its end: the
+    // fixed-size path against the general driver's own rule code, storey by storey.
+    use seismic::metrics::StoreyRecorder;
+    let (s, ground) = yielding("bilinear");
+    let model = &structures(&s, &[1.0], Equations::Nonlinear)[0];
+    let n = app::substeps(model, ground.dt_s(), s.analysis.step_s);
+    let mut a = s.analysis.clone();
+    (a.integrator, a.alpha) = (seismic::scenario::IntegratorName::Hht, -0.1);
+    let mut fixed = (ResponseRecorder::new(Layout::of(model, 3), 4, None), StoreyRecorder::new(model, None));
+    let fixed_stats = app::simulate(model, &ground, n, &a, &mut fixed).unwrap();
+    let mut general = (ResponseRecorder::new(Layout::of(model, 3), 4, None), StoreyRecorder::new(model, None));
+    let rule = seismic::solver::hht(-0.1);
+    let general_stats =
+        seismic::solver::transient::integrate(&mut model.clone(), &rule, &a.newmark.driver(), &ground, n, &mut general)
+            .unwrap();
+    assert_eq!(fixed_stats, general_stats);
+    for (x, y) in fixed.0.finish().0.displacement.iter().zip(&general.0.finish().0.displacement) {
+        assert!((x / y - 1.0).abs() < 1e-9, "{x} against {y}");
+    }
+    for (f, g) in fixed.1.finish().0.iter().zip(&general.1.finish().0) {
+        assert!(f.ductility.unwrap() > 1.0, "storey {} yields", f.storey);
+        assert!((f.hysteretic_energy_j / g.hysteretic_energy_j - 1.0).abs() < 1e-9, "storey {}", f.storey);
+        assert!((f.residual_drift_m - g.residual_drift_m).abs() < 1e-9 * g.peak_drift_m, "storey {}", f.storey);
+    }
+}

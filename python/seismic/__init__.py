@@ -492,6 +492,10 @@ class PushoverResult(_Fields):
         """The capacity curve (``pushover.csv``)."""
         return self.curve
 
+    def __repr__(self) -> str:
+        return (f"PushoverResult(peak_base_shear_n={self.summary.get('peak_base_shear_n')!r}, "
+                f"roof_displacement_at_peak_m={self.summary.get('roof_displacement_at_peak_m')!r}, points={len(self.curve)})")
+
 
 def pushover(scenario: Scenario) -> PushoverResult:
     """``seismic pushover``: static pushover of the bare building by the scenario's

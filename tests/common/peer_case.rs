@@ -8,19 +8,23 @@ use std::path::PathBuf;
 
 use serde_json::Value;
 
+/// The repository's root.
 pub fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The OpenSeesPy references, tests/data/opensees/inelastic.json.
 pub fn references() -> Value {
     let text = std::fs::read_to_string(root().join("tests/data/opensees/inelastic.json")).unwrap();
     serde_json::from_str(&text).unwrap()
 }
 
+/// A JSON list of numbers.
 pub fn list(v: &Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
+/// Numbers as a TOML list, every digit kept.
 pub fn toml_list(v: &[f64]) -> String {
     format!("[{}]", v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", "))
 }

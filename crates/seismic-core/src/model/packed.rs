@@ -123,6 +123,15 @@ impl<T: Real, const N: usize> Packed<T, N> {
         &self.storeys
     }
 
+    /// Puts the yielding storeys of the lanes in `lanes` back at rest: a run starts there, and
+    /// a stopped lane rests there (its storeys' state is then harmless to the others').
+    #[inline]
+    pub fn rest(&mut self, lanes: T::Mask) {
+        if self.storeys.count() > 0 {
+            self.storeys.rest(lanes);
+        }
+    }
+
     /// Commits the yielding storeys of the lanes in `lanes` to the converged displacements `q`
     /// (the floors first), m.
     #[inline]
@@ -174,16 +183,17 @@ impl<T: Real, const N: usize> Packed<T, N> {
     #[inline(always)]
     pub fn evaluate(&self, s: StateRef<T>, a_g: T, r: &mut [T; N], k: Option<(TangentWeights, &mut [[T; N]; N])>) {
         self.floor_residual(s, a_g, r);
+        let yielding = self.storeys.count() > 0;
         match k {
             Some((w, k)) => {
                 self.floor_tangent(w, k);
-                if self.storeys.count() > 0 {
+                if yielding {
                     self.storeys.add_terms(s.q, Some(&mut r[..]), Some((w, &mut *k)));
                 }
                 self.device_terms(s, a_g, r, Some((w, k)), |_| true);
             }
             None => {
-                if self.storeys.count() > 0 {
+                if yielding {
                     self.storeys.add_terms(s.q, Some(&mut r[..]), None::<(TangentWeights, &mut [[T; N]; N])>);
                 }
                 self.device_terms(s, a_g, r, None, |_| false)

@@ -219,7 +219,7 @@ impl<T: Real, const N: usize> Condensed<T, N> {
     }
 }
 
-/// True when `a` and `b` are equal in every entry and lane (a NaN in either: not equal).
+/// True when `a` and `b` are equal (`==`) in every entry and lane (a NaN in either: not equal).
 #[inline(always)]
 fn same<T: Real, const N: usize>(a: &[[T; N]; N], b: &[[T; N]; N]) -> bool {
     let mut equal = <T::Mask as Mask>::uniform(true);
@@ -314,12 +314,14 @@ struct Stepper<'m, T: Real, const N: usize, const LINEAR: bool, const WEIGHTED: 
     model: &'m mut Packed<T, N>,
     rule: &'m AlphaFamily,
     settings: &'m DriverSettings,
-    /// The last factors, and for a linear model the step (its bits) they belong to.
+    /// The last factors, and for a linear model or one where only storeys vary the step (its
+    /// bits) they belong to (None after a singular factorisation).
     factors: Factors<T, N>,
     cached: Option<u64>,
     /// Where only yielding storeys vary ([`Packed::only_storeys_vary`]), the tangent the last
     /// factors are of (with `cached`, its step): a tangent equal to it in every lane and entry
-    /// (a bilinear storey's tangent is `k` or `b k`, so most steps repeat it) reuses them.
+    /// (IEEE `==`: ±0 alike, which moves no nonzero number of the solution; a bilinear storey's
+    /// tangent is `k` or `b k`, so most steps repeat it) reuses them.
     factored: Option<[[T; N]; N]>,
     /// For a nonlinear model with one varying DOF, the tangent condensed onto it (used in
     /// place of `factors`).
@@ -416,7 +418,9 @@ impl<T: Real, const N: usize, const LINEAR: bool, const WEIGHTED: bool> Stepper<
             }
             let (f, singular) = Factors::new(k);
             self.factors = f;
-            self.cached = (!singular.some()).then_some(c.step_s.to_bits());
+            if self.factored.is_some() {
+                self.cached = (!singular.some()).then_some(c.step_s.to_bits());
+            }
             return singular;
         }
         if self.cached == Some(c.step_s.to_bits()) {
@@ -620,6 +624,8 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
     let zero = [T::splat(0.0); N];
     let mut st = State { q0: zero, v0: zero, a0: zero, v1: zero, a1: zero, qe: zero, ve: zero, ae: zero };
     let mut failures: Vec<Option<IntegrationError>> = vec![None; T::LANES];
+    // From rest: the storeys too, whatever an earlier run on this model left in them.
+    model.rest(<T::Mask as Mask>::uniform(true));
     let a_g0 = excitation.at_step(0, substeps);
     let singular = initial_accelerations(model, T::splat(a_g0), &mut st);
     for (l, f) in failures.iter_mut().enumerate() {
@@ -663,6 +669,9 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
             return Err(IntegrationError::Interrupted { time_s: t1 });
         }
         rest_stopped(stopped, &mut st);
+        if stopped.some() {
+            stepper.model.rest(stopped);
+        }
         record_storeys(stepper.model, recorder);
         recorder.commit(t1, a_g1, StateRef { q: &st.q0, v: &st.v0, a: &st.a0 });
         run.stats.steps += 1;

@@ -107,19 +107,22 @@ impl BoucWen {
         let mut z = z0;
         for _ in 0..Z_ITERATIONS {
             let (value, slope, _) = f(z);
+            let newton = z - value / slope;
+            // Converged: Newton's own step is below the tolerance. (Tested before the bracket
+            // moves: at the root, rounding flips the sign of `value`, the bracket closes on `z`
+            // and would send the next iterate off by bisection; that made 38 iterations of a
+            // trial where 3 converge.)
+            if value == 0.0 || (newton - z).abs() <= Z_TOLERANCE * newton.abs().max(f64::MIN_POSITIVE) {
+                z = newton;
+                break;
+            }
             if value > 0.0 {
                 hi = z;
             } else {
                 lo = z;
             }
-            let mut next = z - value / slope;
-            if !(next > lo && next < hi) {
-                next = 0.5 * (lo + hi);
-            }
-            let change = (next - z).abs();
-            z = next;
-            let scale = z.abs().max(f64::MIN_POSITIVE);
-            if change <= Z_TOLERANCE * scale || hi - lo <= Z_TOLERANCE * scale {
+            z = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if hi - lo <= Z_TOLERANCE * z.abs().max(f64::MIN_POSITIVE) {
                 break;
             }
         }

@@ -56,9 +56,14 @@ impl YieldingStoreys {
         &self.committed[lane * self.count..(lane + 1) * self.count]
     }
 
-    /// Every storey back at rest (no drift, force or work).
-    pub fn reset(&mut self) {
-        self.committed.fill(StoreyState::default());
+    /// Every storey of the lanes in `lanes` back at rest (no drift, force or work).
+    #[cold]
+    pub(crate) fn rest<M: Mask>(&mut self, lanes: M) {
+        for (l, states) in self.committed.chunks_mut(self.count.max(1)).enumerate() {
+            if lanes.holds(l) {
+                states.fill(StoreyState::default());
+            }
+        }
     }
 
     /// Adds each storey's force at the trial displacements `q` into `r` (floor `i` gains the
