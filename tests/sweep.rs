@@ -160,7 +160,7 @@ fn the_cli_writes_tables_and_plots_and_fails_when_rows_fail() {
         assert!(dir.join("whole").join(f).exists(), "{f}");
     }
     let header = std::fs::read_to_string(dir.join("whole/j1_table.csv")).unwrap();
-    assert!(header.starts_with("point,line,record,design,mu1,mu2,scale,J1,peak_x2_m,peak_x2_uncontrolled_m,max_pendulum_angle_deg,frf_cost,status"));
+    assert!(header.starts_with("point,line,record,design,mu1,mu2,scale,J1,peak_x2_m,peak_x2_uncontrolled_m,max_pendulum_angle_deg,peak_ductility,peak_ductility_uncontrolled,residual_drift_m,residual_drift_uncontrolled_m,frf_cost,status"));
     for k in 1..=2 {
         let st = Command::new(bin)
             .args(["sweep", scenario.to_str().unwrap(), "--shard", &format!("{k}/2"), "--out", &out(&format!("s{k}"))])
