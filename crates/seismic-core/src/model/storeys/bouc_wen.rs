@@ -92,9 +92,15 @@ impl BoucWen {
 
     /// Solves `f(z) = z - z_0 - s Φ(z) = 0` (`s = Δd / u_y`) and returns `z` with `Φ(z) / f'(z)`.
     fn update_z(&self, z0: f64, s: f64) -> (f64, f64) {
+        let (z, slope, _) = self.solve_z(z0, s);
+        (z, slope)
+    }
+
+    /// [`BoucWen::update_z`], with the Newton iterations it took.
+    fn solve_z(&self, z0: f64, s: f64) -> (f64, f64, usize) {
         if s == 0.0 {
             let (phi, _) = self.phi(z0, -1.0);
-            return (z0, phi);
+            return (z0, phi, 0);
         }
         // f' = 1 - s Φ' ≥ 1 for the admitted β, γ, n, and the root lies between z_0 and the
         // bound ±1 it tends to: Newton kept inside that bracket, bisecting where it would leave.
@@ -105,7 +111,9 @@ impl BoucWen {
             (z - z0 - s * phi, 1.0 - s * d_phi, phi)
         };
         let mut z = z0;
-        for _ in 0..Z_ITERATIONS {
+        let mut iterations = 0;
+        while iterations < Z_ITERATIONS {
+            iterations += 1;
             let (value, slope, _) = f(z);
             let newton = z - value / slope;
             // Converged: Newton's own step is below the tolerance. (Tested before the bracket
@@ -127,7 +135,7 @@ impl BoucWen {
             }
         }
         let (_, slope, phi) = f(z);
-        (z, phi / slope)
+        (z, phi / slope, iterations)
     }
 }
 
@@ -137,6 +145,46 @@ mod tests {
 
     fn law(n: f64, beta: f64, gamma: f64) -> BoucWen {
         BoucWen { stiffness_n_per_m: 1000.0, yield_force_n: 10.0, alpha: 0.05, exponent: n, beta, gamma }
+    }
+
+    /// The update of `z` converges as Newton does (a few iterations) to the root that plain
+    /// bisection of `f` finds (an independent solver), over steps of every size and sign from
+    /// states across `[-1, 1]`, for the default law and softer ones. (Testing convergence
+    /// after moving the bracket took 38 iterations a trial on average.)
+    #[test]
+    fn the_update_of_z_takes_a_few_newton_iterations_to_the_bisected_root() {
+        // Admitted laws only (β + γ = 1 bounds |z| by 1, the bracket's end).
+        for l in [law(2.0, 0.5, 0.5), law(1.0, 0.7, 0.3), law(3.0, 0.9, 0.1), law(1.5, 1.0, 0.0)] {
+            assert!(l.validate().is_ok(), "{l:?}");
+            let (mut total, mut worst) = (0, 0);
+            let mut x: u64 = 7;
+            let trials = 4000;
+            for _ in 0..trials {
+                let mut next = || {
+                    x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    (x >> 11) as f64 / (1u64 << 53) as f64
+                };
+                let z0 = 2.0 * next() - 1.0;
+                let step = (next() - 0.5) * 0.2;
+                let (z, _, iterations) = l.solve_z(z0, step);
+                total += iterations;
+                worst = worst.max(iterations);
+                // Bisection of f(z) = z - z0 - s Φ(z) over [z0, sign(s)], f increasing.
+                let f = |z: f64| z - z0 - step * l.phi(z, step).0;
+                let (mut lo, mut hi) = if step > 0.0 { (z0, 1.0) } else { (-1.0, z0) };
+                for _ in 0..200 {
+                    let mid = 0.5 * (lo + hi);
+                    if f(mid) > 0.0 {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                assert!((z - 0.5 * (lo + hi)).abs() <= 1e-14, "z0 = {z0}, s = {step}: {z} against {lo}");
+            }
+            let mean = total as f64 / trials as f64;
+            assert!(mean <= 5.0 && worst <= 10, "{l:?}: {mean} iterations a trial on average, {worst} at worst");
+        }
     }
 
     /// Virgin loading with β + γ = 1 and n = 1 has the closed form `z = 1 - exp(-d / u_y)`.
