@@ -301,7 +301,10 @@ fn red_team_wrong_answers_are_now_errors() {
     std::fs::write(&path, format!("{}[[records]]\nfile = \"elcentro\"\n", PAPER.replace("0.12", "0.3"))).unwrap();
     let (code, stdout, err) = seismic(&["design", s(&path), "--out", s(&dir.join("d"))]);
     assert_eq!(code, 0, "{err}");
-    assert!(!stdout.contains("paper-ga"), "{stdout}");
+    // Only the table's header names the designs (the scratch folder's random name may hold any letters).
+    let header = stdout.lines().find(|l| l.trim_start().starts_with("parameter")).expect("a design table");
+    assert!(header.contains("optimal"), "{stdout}");
+    assert!(!header.contains("paper-ga"), "{stdout}");
 }
 
 #[test]
