@@ -75,13 +75,18 @@ pub fn alpha_rule(a: &AnalysisSettings) -> Option<AlphaFamily> {
 /// family on a model of at most [`MAX_PACKED_DOFS`](crate::model::MAX_PACKED_DOFS) DOFs takes
 /// the fixed-size path ([`lockstep`]), larger models the general driver (the same algorithm on
 /// dense storage).
+///
+/// The recorder is a trait object: one compiled copy of the step loops serves every recorder
+/// (a copy per recorder type, in every test and caller, made the build minutes longer), for the
+/// price of an indirect call a step.
 pub fn simulate(
     model: &Structure,
     ground: &GroundMotion,
     substeps: usize,
     a: &AnalysisSettings,
-    recorder: &mut impl Recorder,
+    mut recorder: &mut dyn Recorder,
 ) -> Result<IntegrationStats> {
+    let recorder = &mut recorder;
     let driver = a.newmark.driver();
     let stats = match (a.integrator, alpha_rule(a)) {
         (IntegratorName::Dopri, _) => dopri::integrate(model, ground, substeps, &a.dopri, recorder)?,

@@ -72,6 +72,16 @@ pub trait Real:
     const LANES: usize;
     /// Which compiled copy of the lane kernels steps this type.
     const BUILD: Build;
+    /// One lane (`f64`). As a `bool` constant, a kernel's `if T::ONE_LANE` compiles only the
+    /// branch a type takes (the compiler leaves out code under a constant-false condition, not
+    /// under a comparison or a `match`): what keeps the one-design code out of the lane copies.
+    const ONE_LANE: bool = Self::LANES == 1;
+    /// [`Build::Detected`], as a `bool` constant (see [`Real::ONE_LANE`]).
+    const DETECTED: bool = matches!(Self::BUILD, Build::Detected);
+    /// [`Build::Avx2`], as a `bool` constant (see [`Real::ONE_LANE`]).
+    const AVX2: bool = matches!(Self::BUILD, Build::Avx2);
+    /// [`Build::Avx512`], as a `bool` constant (see [`Real::ONE_LANE`]).
+    const AVX512: bool = matches!(Self::BUILD, Build::Avx512);
     /// One `U` per lane, in an array of the lane count (per-lane bookkeeping in the kernels).
     type PerLane<U: Copy>: Copy + AsRef<[U]> + AsMut<[U]>;
     /// `u` in every lane's slot.

@@ -530,27 +530,29 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
     substeps: usize,
     recorder: &mut impl Recorder<T>,
 ) -> Result<Outcome, IntegrationError> {
+    // Each `if` on a constant of the lane type: a type compiles only the copies it can run
+    // (three for each would double the build's time).
     #[cfg(target_arch = "x86_64")]
     {
-        use crate::lanes::Build;
         let has = |feature: bool| {
             // A lane type whose copy the CPU cannot run (a `Real` made outside the crate's
             // dispatch) is a programming error, never undefined behaviour.
             assert!(feature, "{}: the CPU lacks the instructions of {:?}", std::any::type_name::<T>(), T::BUILD);
         };
-        match T::BUILD {
-            Build::Portable => {}
-            Build::Detected if !crate::lanes::avx2() => {}
-            Build::Detected | Build::Avx2 => {
-                has(std::is_x86_feature_detected!("avx2"));
-                // SAFETY: the CPU has AVX2, just checked.
-                return unsafe { integrate_avx2(model, rule, settings, excitation, substeps, recorder) };
-            }
-            Build::Avx512 => {
-                has(std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx2"));
-                // SAFETY: the CPU has AVX-512F and AVX2, just checked.
-                return unsafe { integrate_avx512(model, rule, settings, excitation, substeps, recorder) };
-            }
+        if T::AVX512 {
+            has(std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx2"));
+            // SAFETY: the CPU has AVX-512F and AVX2, just checked.
+            return unsafe { integrate_avx512(model, rule, settings, excitation, substeps, recorder) };
+        }
+        if T::AVX2 {
+            has(std::is_x86_feature_detected!("avx2"));
+            // SAFETY: the CPU has AVX2, just checked.
+            return unsafe { integrate_avx2(model, rule, settings, excitation, substeps, recorder) };
+        }
+        if T::DETECTED && crate::lanes::avx2() {
+            has(std::is_x86_feature_detected!("avx2"));
+            // SAFETY: the CPU has AVX2, just checked.
+            return unsafe { integrate_avx2(model, rule, settings, excitation, substeps, recorder) };
         }
     }
     step_either(model, rule, settings, excitation, substeps, recorder)
@@ -684,7 +686,7 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
 /// where it has any; several designs in lanes show theirs through the displacements alone.
 #[inline(always)]
 fn record_storeys<T: Real, const N: usize>(model: &Packed<T, N>, recorder: &mut impl Recorder<T>) {
-    if T::LANES == 1 && model.storeys().count() > 0 {
+    if T::ONE_LANE && model.storeys().count() > 0 {
         recorder.commit_storeys(model.storeys().committed(0));
     }
 }
@@ -809,7 +811,8 @@ impl<E: Excitation + ?Sized> Run<'_, E> {
             // As the transient driver counts: the solves of steps that converged.
             self.stats.newton_iterations += iterations;
         }
-        if failed.some() && T::LANES == 1 && span.depth < self.max_halvings {
+        // One design halves a failed step (only its copies have the halving code).
+        if T::ONE_LANE && failed.some() && span.depth < self.max_halvings {
             if span.depth == 0 {
                 self.stats.retried_steps += 1;
             }

@@ -85,8 +85,14 @@ impl BoucWen {
         let n = self.exponent;
         let psi = self.gamma + self.beta * if direction * z > 0.0 { 1.0 } else { -1.0 };
         let az = z.abs();
-        let power = az.powf(n);
-        let d_power = if az == 0.0 { 0.0 } else { n * power / az * z.signum() };
+        // |z|^n and its derivative; the default n = 2 by products (`powf` was most of a step's
+        // time: four calls a storey and iteration).
+        let (power, d_power) = if n == 2.0 {
+            (az * az, 2.0 * z)
+        } else {
+            let power = az.powf(n);
+            (power, if az == 0.0 { 0.0 } else { n * power / az * z.signum() })
+        };
         (1.0 - power * psi, -d_power * psi)
     }
 
