@@ -12,5 +12,10 @@ python3 -m venv "$venv"
 # (pip builds in a temporary copy otherwise, from scratch).
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$PWD/target}"
 "$venv/bin/python" -m pip install --quiet ./python
-cargo build --release --quiet --bin seismic
+# The binary the Python results are checked against: SEISMIC_BIN where the caller built it
+# (CI: the test command's own build), else built here.
+if [ -z "${SEISMIC_BIN:-}" ]; then
+    cargo build --release --quiet --bin seismic
+    export SEISMIC_BIN="$CARGO_TARGET_DIR/release/seismic"
+fi
 MPLBACKEND=Agg "$venv/bin/python" -m pytest -p no:cacheprovider python/tests

@@ -126,6 +126,50 @@ fn a_collapsing_building_stops_with_an_error_naming_the_record_time_and_storey()
 }
 
 #[test]
+fn a_storey_past_its_collapse_drift_stops_the_run_at_the_first_step_past_it() {
+    // A bilinear SDOF with P-Delta and no hardening: past f_y h / P = 0.357 m it has no
+    // strength left, yet Newton converges while it drifts off. The run must stop at the first
+    // step whose drift passes collapse_drift_ratio (5 %) of the 3.5 m height, naming storey 1:
+    // that step read off the same motion recorded with the criterion out of reach (100 %).
+    let text = |ratio: f64| {
+        format!("name = \"drift\"\n[building]\nfloor_masses_kg = [2.0e5]\nstorey_stiffness_n_per_m = [1.0e8]\nstorey_height_m = 3.5\np_delta = true\ndamping_ratios = [0.02]\n[building.hysteresis]\nmodel = \"bilinear\"\nyield_force_n = 2.0e5\npost_yield_ratio = 0.0\ncollapse_drift_ratio = {ratio}\n[[records]]\nname = \"chopra\"\nfile = \"{}\"\nunits = \"g\"\n[analysis]\nstep_s = 0.002\nerror_estimate = false\n", root().join("ground_motions/elcentro_1940_ns_chopra.csv").display())
+    };
+    let scenario = Scenario::parse(&text(0.05), Path::new("drift.toml")).unwrap();
+    let message = run(&scenario).unwrap_err().to_string();
+    assert!(message.starts_with("chopra: the storeys collapsed at t = "), "{message}");
+    assert!(
+        message.contains("storey 1 drifted") && message.contains("past its collapse drift of 0.1750 m"),
+        "{message}"
+    );
+    // Every analysis step of the motion with the criterion out of reach (until it collapses
+    // too, if it does).
+    struct Drifts(Vec<(f64, f64)>);
+    impl seismic::solver::Recorder for Drifts {
+        fn commit(&mut self, t_s: f64, _: f64, s: seismic::model::StateRef) {
+            self.0.push((t_s, s.q[0]));
+        }
+    }
+    let free = Scenario::parse(&text(1.0), Path::new("drift.toml")).unwrap();
+    let model = seismic::model::Structure::bare(&free.building, 9.81).unwrap();
+    let ground = seismic::app::load_records(&free).unwrap().remove(0);
+    let n = seismic::app::substeps(&model, ground.dt_s(), free.analysis.step_s);
+    let mut drifts = Drifts(Vec::new());
+    if let Err(e) = seismic::app::simulate(&model, &ground, n, &free.analysis, &mut drifts) {
+        assert!(e.to_string().contains("past its collapse drift of 3.5000 m"), "{e}");
+    }
+    let (t, _) = drifts.0.iter().find(|(_, x)| x.abs() > 0.05 * 3.5).expect("the motion passes 5 %");
+    let at = format!("at t = {t:.6} s:");
+    assert!(message.contains(&at), "{message} (want {at})");
+    // The general driver (for buildings past the fixed-size path) stops at the same step.
+    let stopped = seismic::model::Structure::bare(&scenario.building, 9.81).unwrap();
+    let general = seismic::solver::Newmark::new(scenario.analysis.newmark)
+        .integrate(&mut stopped.clone(), &ground, n, &mut Drifts(Vec::new()))
+        .unwrap_err()
+        .to_string();
+    assert!(general.starts_with(&format!("the storeys collapsed {at}")), "{general} (want {at})");
+}
+
+#[test]
 fn bad_storey_input_is_refused_naming_the_key() {
     let base = "name = \"bad\"\n[building]\nfloor_masses_kg = [2.0e5, 2.0e5]\nstorey_stiffness_n_per_m = [1.0e8, 1.0e8]\nEXTRA\n[[records]]\nfile = \"kobe\"\n";
     let hysteresis = "[building.hysteresis]\nmodel = \"bilinear\"\nyield_force_n = 1e6\npost_yield_ratio = 0.05\n";
@@ -172,6 +216,18 @@ fn bad_storey_input_is_refused_naming_the_key() {
         ("rayleigh = { modes = [1, 3], ratios = [0.02, 0.02] }".into(), "rayleigh mode 3 is out of range"),
         ("rayleigh = { modes = [2, 2], ratios = [0.02, 0.02] }".into(), "rayleigh modes must differ"),
         ("damping_ratios = [0.02, 0.02]\nstorey_height_m = [3.0, 3.0, 3.0]".into(), "storey_height_m has 3 values"),
+        (
+            format!("damping_ratios = [0.02, 0.02]\n{hysteresis}collapse_drift_ratio = 0.1\n"),
+            "collapse_drift_ratio needs storey_height_m",
+        ),
+        (
+            format!("damping_ratios = [0.02, 0.02]\nstorey_height_m = 3.0\n{hysteresis}collapse_drift_ratio = 0.0\n"),
+            "collapse_drift_ratio = 0 must lie in (0, 1]",
+        ),
+        (
+            format!("damping_ratios = [0.02, 0.02]\nstorey_height_m = 3.0\n{hysteresis}collapse_drift_ratio = 1.5\n"),
+            "collapse_drift_ratio = 1.5 must lie in (0, 1]",
+        ),
     ];
     for (extra, expected) in cases {
         let text = base.replace("EXTRA", &extra);

@@ -607,3 +607,36 @@ fn yielding_storeys_under_hht_alpha_agree_with_the_general_driver() {
         assert!((f.residual_drift_m - g.residual_drift_m).abs() < 1e-9 * g.peak_drift_m, "storey {}", f.storey);
     }
 }
+
+#[test]
+fn a_design_whose_storeys_collapse_stops_its_lane_while_the_others_go_on() {
+    // scenarios/yielding.toml's building at its own strength and stronger, and one at a tenth
+    // of it with no hardening: under P-Delta that one's storeys lose all stiffness once they
+    // yield. Each design's own TMD (tuned to its own building); one layout.
+    let (s, ground) = yielding("bilinear");
+    let building = |strength: f64, post_yield_ratio: f64| {
+        let path = Path::new("scenarios/yielding.toml");
+        let text = std::fs::read_to_string(path)
+            .unwrap()
+            .replace(
+                "yield_force_n = [2.3e6, 1.8e6, 0.9e6]",
+                &format!("yield_force_n = [{}, {}, {}]", 2.3e6 * strength, 1.8e6 * strength, 0.9e6 * strength),
+            )
+            .replace("post_yield_ratio = 0.03", &format!("post_yield_ratio = {post_yield_ratio}"));
+        let variant = Scenario::parse(&text, path).unwrap();
+        Structure::new(&variant.building, design(&variant, 1.0), Equations::Nonlinear, 9.81).unwrap()
+    };
+    let models = [building(1.0, 0.03), building(0.1, 0.0), building(1.5, 0.03), building(3.0, 0.03)];
+    let refs: Vec<&Structure> = models.iter().collect();
+    let n = app::substeps(&models[0], ground.dt_s(), s.analysis.step_s);
+    let lanes = app::simulate_lanes(&refs, &ground, n, &s.analysis).unwrap().expect("the designs share lanes");
+    // The weak design, alone, collapses: an error naming a storey (halved steps cannot save it).
+    let weak = alone(&models[1], &ground, n, &s.analysis).unwrap_err();
+    assert!(weak.contains("the storeys collapsed") && weak.contains("storey"), "{weak}");
+    assert_eq!(lanes[1], None, "the collapsed design's lane stops");
+    // The others finish, each exactly as it does alone.
+    for i in [0, 2, 3] {
+        let single = alone(&models[i], &ground, n, &s.analysis).unwrap();
+        assert_eq!(lanes[i].as_ref(), Some(&single), "design {i}");
+    }
+}

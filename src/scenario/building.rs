@@ -79,6 +79,7 @@ pub(crate) struct RawHysteresis {
     exponent: Option<f64>,
     beta: Option<f64>,
     gamma: Option<f64>,
+    collapse_drift_ratio: Option<f64>,
 }
 
 /// The hysteresis laws' names, as `model` takes them.
@@ -109,7 +110,14 @@ fn hysteresis(raw: RawHysteresis, b: &Building) -> std::result::Result<Building,
     };
     let yield_force = raw.yield_force_n.per_storey("yield_force_n", n).map_err(|m| format!("hysteresis: {m}"))?;
     let ratio = raw.post_yield_ratio.per_storey("post_yield_ratio", n).map_err(|m| format!("hysteresis: {m}"))?;
-    b.with_hysteresis(model, &yield_force, &ratio).map_err(|e| format!("hysteresis: {}", e.message))
+    let b = b.with_hysteresis(model, &yield_force, &ratio).map_err(|e| format!("hysteresis: {}", e.message))?;
+    match raw.collapse_drift_ratio {
+        None => Ok(b),
+        Some(_) if b.storey_heights_m().is_none() => {
+            Err("hysteresis: collapse_drift_ratio needs storey_height_m (the drift ratio is over the height)".into())
+        }
+        Some(r) => b.with_collapse_drift_ratio(r).map_err(|e| format!("hysteresis: {}", e.message)),
+    }
 }
 
 /// The paper's building (Table 1, §4 damping), as the defaults of `[building]` give it.

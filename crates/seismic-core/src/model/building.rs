@@ -26,7 +26,13 @@ pub struct Building {
     hysteresis: Option<Vec<StoreyLaw>>,
     /// Where P-Delta acts, the storeys' gravity loads.
     p_delta: Option<GravityLoad>,
+    /// The drift over its height past which a yielded storey has collapsed, -.
+    collapse_drift_ratio: f64,
 }
+
+/// The default [`Building::collapse_drift_ratio`]: 10 %, the drift often taken as collapse in
+/// incremental dynamic analysis (Vamvatsikos & Cornell 2002).
+pub const DEFAULT_COLLAPSE_DRIFT_RATIO: f64 = 0.10;
 
 /// The bare building's damping.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,6 +111,7 @@ impl Building {
             storey_heights_m: None,
             hysteresis: None,
             p_delta: None,
+            collapse_drift_ratio: DEFAULT_COLLAPSE_DRIFT_RATIO,
         })
     }
 
@@ -258,6 +265,31 @@ impl Building {
     /// The yielding storeys' laws, ground storey first; None for linear storeys.
     pub fn hysteresis(&self) -> Option<&[StoreyLaw]> {
         self.hysteresis.as_deref()
+    }
+
+    /// The same building whose yielding storeys collapse past the drift ratio `ratio` (0 < ratio ≤ 1).
+    pub fn with_collapse_drift_ratio(&self, ratio: f64) -> std::result::Result<Self, Invalid> {
+        if !(ratio > 0.0 && ratio <= 1.0) {
+            return Err(Invalid::key(
+                "collapse_drift_ratio",
+                format!("collapse_drift_ratio = {} must lie in (0, 1]", crate::numbers::show(ratio)),
+            ));
+        }
+        Ok(Self { collapse_drift_ratio: ratio, ..self.clone() })
+    }
+
+    /// The drift ratio past which a yielding storey has collapsed, -.
+    pub fn collapse_drift_ratio(&self) -> f64 {
+        self.collapse_drift_ratio
+    }
+
+    /// Each storey's collapse drift, m: [`Building::collapse_drift_ratio`] of its height, infinite
+    /// where the heights are not given (no P-Delta then, so no storey loses its stiffness).
+    pub fn collapse_drift_m(&self) -> Vec<f64> {
+        match &self.storey_heights_m {
+            Some(h) => h.iter().map(|h| self.collapse_drift_ratio * h).collect(),
+            None => vec![f64::INFINITY; self.storey_count()],
+        }
     }
 
     /// Storey heights, m, ground storey first, where given.

@@ -13,7 +13,10 @@ pub mod storeys;
 mod structure;
 pub mod system;
 
-pub use building::{chain_matrix, column_storey_stiffness, Building, Damping, GravityLoad, HysteresisModel, Modes};
+pub use building::{
+    chain_matrix, column_storey_stiffness, Building, Damping, GravityLoad, HysteresisModel, Modes,
+    DEFAULT_COLLAPSE_DRIFT_RATIO,
+};
 pub use device::{Attachment, Device, Equations, Parameter, StrokeMeasure};
 pub use devices::inerter::Inerter;
 pub use devices::liquid_column::LiquidColumn;

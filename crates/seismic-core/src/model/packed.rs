@@ -95,7 +95,7 @@ impl<T: Real, const N: usize> Packed<T, N> {
                 }
             })
             .collect();
-        let storeys = YieldingStoreys::new(T::LANES, |l| design(l).storey_laws());
+        let storeys = YieldingStoreys::new(T::LANES, |l| (design(l).storey_laws(), design(l).collapse_drift_m()));
         let mut nonlinear = devices.iter().filter(|d| !d.kind.is_linear(d.at.equations));
         // A yielding storey's tangent lies in its floors' rows: no single row varies then.
         let varying = match (nonlinear.next(), nonlinear.next(), storeys.count()) {

@@ -9,7 +9,7 @@ use super::device::{check_device, Attachment, Coefficients, Device, Equations};
 use super::devices::{Absorber, AnyDevice};
 use super::floors::{Floors, Mass, Strided};
 use super::mass::FloorMass;
-use super::storeys::{StoreyLaw, StoreyState, YieldingStoreys};
+use super::storeys::{PastCollapse, StoreyLaw, StoreyState, YieldingStoreys};
 use super::system::{Energies, Model, StateRef, TangentWeights};
 use crate::error::{Error, Result};
 
@@ -99,13 +99,14 @@ impl Structure {
         validate_all(&absorbers, building.storey_count(), gravity_m_s2)?;
         let attachments = attachments(&absorbers, building.storey_count(), equations, gravity_m_s2);
         let laws = building.hysteresis().unwrap_or_default();
+        let collapse_m = building.collapse_drift_m();
         Ok(Self {
             floor_mass: building.mass().clone(),
             floor_influence: building.mass().influence(),
             stiffness: linear_stiffness(building, &absorbers, gravity_m_s2)?,
             damping: building.damping_matrix(),
             building: building.clone(),
-            storeys: YieldingStoreys::new(1, |_| laws),
+            storeys: YieldingStoreys::new(1, |_| (laws, &collapse_m)),
             coefficients: coefficients(&absorbers, &attachments),
             attachments,
             absorbers,
@@ -138,7 +139,7 @@ impl Structure {
             stiffness,
             damping: self.damping.clone(),
             building: self.building.clone(),
-            storeys: YieldingStoreys::new(1, |_| self.storey_laws()),
+            storeys: YieldingStoreys::new(1, |_| (self.storey_laws(), self.storeys.collapse_drift_m(0))),
             gravity_m_s2: self.gravity_m_s2,
         })
     }
@@ -151,6 +152,11 @@ impl Structure {
     /// The yielding storeys' laws, ground storey first (empty for linear storeys).
     pub fn storey_laws(&self) -> &[StoreyLaw] {
         self.storeys.laws(0)
+    }
+
+    /// The yielding storeys' collapse drifts, m, ground storey first (empty for linear storeys).
+    pub fn collapse_drift_m(&self) -> &[f64] {
+        self.storeys.collapse_drift_m(0)
     }
 
     /// True when a storey yields (its force depends on its history).
@@ -286,6 +292,10 @@ impl Model for Structure {
 
     fn critical_storey(&self, q: &[f64]) -> Option<(usize, f64)> {
         self.storeys.critical(0, q)
+    }
+
+    fn past_collapse(&self) -> Option<PastCollapse> {
+        self.storeys.past_collapse(0)
     }
 
     fn residual(&self, s: StateRef, a_g: f64, r: &mut [f64]) {

@@ -90,6 +90,12 @@ pub trait Model {
         let _ = q;
         None
     }
+    /// The lowest yielding storey whose committed drift is past its collapse drift
+    /// ([`Building::collapse_drift_ratio`](crate::model::Building::collapse_drift_ratio)), if
+    /// any: the run has collapsed even where Newton still converges. None without yielding storeys.
+    fn past_collapse(&self) -> Option<crate::model::storeys::PastCollapse> {
+        None
+    }
     /// Writes the residual into `r` for ground acceleration `a_g_m_s2`.
     fn residual(&self, s: StateRef, a_g_m_s2: f64, r: &mut [f64]);
     /// Writes the weighted tangent into `k` (overwriting it).

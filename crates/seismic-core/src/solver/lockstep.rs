@@ -667,6 +667,9 @@ fn step_through<T: Real, const N: usize, E: Excitation + ?Sized, const LINEAR: b
             name_collapse(stepper.model, diverged, &st.q0, &mut run.failures);
         }
         stopped = stopped | failed | diverged;
+        if stepper.model.storeys().count() > 0 {
+            stopped = stopped | past_collapse(stepper.model, t1, &mut run.failures, stopped);
+        }
         if k % crate::interrupt::CHECK_EVERY == 0 && crate::interrupt::requested() {
             return Err(IntegrationError::Interrupted { time_s: t1 });
         }
@@ -706,6 +709,26 @@ fn name_collapse<T: Real, const N: usize>(
             *f = Some(collapse(e, model.storeys().critical(l, q)));
         }
     }
+}
+
+/// Marks lanes (not in `skip`) with a storey past its collapse drift as collapsed at `time_s`
+/// ([`YieldingStoreys::past_collapse`](crate::model::storeys::YieldingStoreys::past_collapse));
+/// returns them.
+#[inline(always)]
+fn past_collapse<T: Real, const N: usize>(
+    model: &Packed<T, N>,
+    time_s: f64,
+    failures: &mut [Option<IntegrationError>],
+    skip: T::Mask,
+) -> T::Mask {
+    let fallen = T::from_fn(|l| match model.storeys().past_collapse(l) {
+        Some(c) if !skip.holds(l) => {
+            failures[l] = Some(c.error(time_s));
+            1.0
+        }
+        _ => 0.0,
+    });
+    fallen.greater(T::splat(0.0))
 }
 
 /// Puts stopped lanes at rest, so that their numbers stay harmless while the others go on.

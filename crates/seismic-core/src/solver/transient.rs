@@ -52,6 +52,9 @@ pub fn integrate<M: Model, R: IntegrationRule + ?Sized, E: Excitation + ?Sized>(
         driver.advance(&mut step, &mut work, &mut q1, t0, h, (previous, a_g1), 0, &mut stats)?;
         let t1 = k as f64 * h;
         check_state(t1, &step.st.q0, &step.st.v0).map_err(|e| collapse(e, step.model.critical_storey(&step.st.q0)))?;
+        if let Some(fallen) = step.model.past_collapse() {
+            return Err(fallen.error(t1));
+        }
         check_interrupt(k, t1)?;
         record(&*step.model, recorder, t1, a_g1, &step.st);
         stats.steps += 1;

@@ -16,4 +16,4 @@ pub use bouc_wen::{BoucWen, DEFAULT_BETA, DEFAULT_EXPONENT, DEFAULT_GAMMA};
 
 pub use law::StoreyLaw;
 pub use state::{StoreyState, Trial};
-pub use yielding::YieldingStoreys;
+pub use yielding::{PastCollapse, YieldingStoreys};

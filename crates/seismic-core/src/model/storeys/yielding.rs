@@ -28,17 +28,73 @@ pub struct YieldingStoreys {
     lanes: usize,
     count: usize,
     laws: Vec<StoreyLaw>,
+    /// Each storey's collapse drift, m (infinite: none).
+    collapse_m: Vec<f64>,
     committed: Vec<StoreyState>,
 }
 
+/// A storey past its collapse drift: which (1-based), its drift (m), that collapse drift (m)
+/// and its drift over its yield drift (-).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PastCollapse {
+    /// The storey, 1-based.
+    pub storey: usize,
+    /// Its committed drift, m.
+    pub drift_m: f64,
+    /// Its collapse drift, m.
+    pub collapse_drift_m: f64,
+    /// Its drift over its yield drift, -.
+    pub ductility: f64,
+}
+
+impl PastCollapse {
+    /// The collapse as the error of a run at `time_s` (s).
+    pub fn error(&self, time_s: f64) -> crate::failure::IntegrationError {
+        crate::failure::IntegrationError::Collapse {
+            time_s,
+            storey: self.storey,
+            ductility: self.ductility,
+            detail: format!(
+                "storey {} drifted {:.4} m, past its collapse drift of {:.4} m (collapse_drift_ratio of its height)",
+                self.storey, self.drift_m, self.collapse_drift_m
+            ),
+        }
+    }
+}
+
 impl YieldingStoreys {
-    /// The storeys of `lanes` lanes, lane `l` with the laws `of(l)` (each the same length),
-    /// at rest.
-    pub fn new<'a>(lanes: usize, of: impl Fn(usize) -> &'a [StoreyLaw]) -> Self {
-        let count = of(0).len();
-        let laws: Vec<StoreyLaw> = (0..lanes).flat_map(|l| of(l).iter().copied()).collect();
+    /// The storeys of `lanes` lanes, lane `l` with the laws and collapse drifts (m) `of(l)`
+    /// (each the same length), at rest.
+    pub fn new<'a>(lanes: usize, of: impl Fn(usize) -> (&'a [StoreyLaw], &'a [f64])) -> Self {
+        let count = of(0).0.len();
+        let laws: Vec<StoreyLaw> = (0..lanes).flat_map(|l| of(l).0.iter().copied()).collect();
+        let collapse_m: Vec<f64> = (0..lanes).flat_map(|l| of(l).1[..count].iter().copied()).collect();
         debug_assert_eq!(laws.len(), lanes * count, "every lane has as many storeys");
-        Self { lanes, count, committed: vec![StoreyState::default(); laws.len()], laws }
+        Self { lanes, count, committed: vec![StoreyState::default(); laws.len()], laws, collapse_m }
+    }
+
+    /// Lane `lane`'s collapse drifts, m, ground storey first.
+    pub fn collapse_drift_m(&self, lane: usize) -> &[f64] {
+        &self.collapse_m[lane * self.count..(lane + 1) * self.count]
+    }
+
+    /// Lane `lane`'s lowest storey whose committed drift is past its collapse drift and its
+    /// yield drift, if any (a storey that has not yielded has not collapsed, whatever its drift:
+    /// a small shake-table model can drift a tenth of its height elastically).
+    #[inline]
+    pub fn past_collapse(&self, lane: usize) -> Option<PastCollapse> {
+        let (laws, limits) = (self.laws(lane), self.collapse_drift_m(lane));
+        let states = self.committed(lane);
+        let past = |i: usize| {
+            let d = states[i].drift_m.abs();
+            !(d <= limits[i] || d <= laws[i].yield_drift_m())
+        };
+        (0..self.count).find(|&i| past(i)).map(|i| PastCollapse {
+            storey: i + 1,
+            drift_m: states[i].drift_m,
+            collapse_drift_m: limits[i],
+            ductility: (states[i].drift_m / laws[i].yield_drift_m()).abs(),
+        })
     }
 
     /// Number of yielding storeys (0: linear storeys).
