@@ -3,7 +3,7 @@
 
 use nalgebra::DMatrix;
 
-use super::storeys::state::StoreyState;
+use super::storeys::state::{PastCollapse, StoreyState};
 
 /// Frequency ratio `f = ω_d / Ω` and damping ratio `ζ` of an absorber (both -): what the
 /// closed-form rules and the optimisers choose, and what a [`DeviceSpec`](super::spec::DeviceSpec) turns into a device.
@@ -93,7 +93,7 @@ pub trait Model {
     /// The lowest yielding storey whose committed drift is past its collapse drift
     /// ([`Building::collapse_drift_ratio`](crate::model::Building::collapse_drift_ratio)), if
     /// any: the run has collapsed even where Newton still converges. None without yielding storeys.
-    fn past_collapse(&self) -> Option<crate::model::storeys::PastCollapse> {
+    fn past_collapse(&self) -> Option<PastCollapse> {
         None
     }
     /// Writes the residual into `r` for ground acceleration `a_g_m_s2`.

@@ -15,5 +15,5 @@ pub use bilinear::Bilinear;
 pub use bouc_wen::{BoucWen, DEFAULT_BETA, DEFAULT_EXPONENT, DEFAULT_GAMMA};
 
 pub use law::StoreyLaw;
-pub use state::{StoreyState, Trial};
-pub use yielding::{PastCollapse, YieldingStoreys};
+pub use state::{PastCollapse, StoreyState, Trial};
+pub use yielding::YieldingStoreys;

@@ -40,3 +40,32 @@ impl StoreyState {
         }
     }
 }
+
+/// A storey past its collapse drift: which (1-based), its drift (m), that collapse drift (m)
+/// and its drift over its yield drift (-).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PastCollapse {
+    /// The storey, 1-based.
+    pub storey: usize,
+    /// Its committed drift, m.
+    pub drift_m: f64,
+    /// Its collapse drift, m.
+    pub collapse_drift_m: f64,
+    /// Its drift over its yield drift, -.
+    pub ductility: f64,
+}
+
+impl PastCollapse {
+    /// The collapse as the error of a run at `time_s` (s).
+    pub fn error(&self, time_s: f64) -> crate::failure::IntegrationError {
+        crate::failure::IntegrationError::Collapse {
+            time_s,
+            storey: self.storey,
+            ductility: self.ductility,
+            detail: format!(
+                "storey {} drifted {:.4} m, past its collapse drift of {:.4} m (collapse_drift_ratio of its height)",
+                self.storey, self.drift_m, self.collapse_drift_m
+            ),
+        }
+    }
+}

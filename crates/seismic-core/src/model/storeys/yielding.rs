@@ -6,7 +6,7 @@
 //! does exactly the arithmetic of its design stepped alone.
 
 use super::law::StoreyLaw;
-use super::state::{StoreyState, Trial};
+use super::state::{PastCollapse, StoreyState, Trial};
 use crate::lanes::{Mask, Real};
 use crate::model::floors::ColumnsMut;
 use crate::model::system::TangentWeights;
@@ -31,35 +31,6 @@ pub struct YieldingStoreys {
     /// Each storey's collapse drift, m (infinite: none).
     collapse_m: Vec<f64>,
     committed: Vec<StoreyState>,
-}
-
-/// A storey past its collapse drift: which (1-based), its drift (m), that collapse drift (m)
-/// and its drift over its yield drift (-).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PastCollapse {
-    /// The storey, 1-based.
-    pub storey: usize,
-    /// Its committed drift, m.
-    pub drift_m: f64,
-    /// Its collapse drift, m.
-    pub collapse_drift_m: f64,
-    /// Its drift over its yield drift, -.
-    pub ductility: f64,
-}
-
-impl PastCollapse {
-    /// The collapse as the error of a run at `time_s` (s).
-    pub fn error(&self, time_s: f64) -> crate::failure::IntegrationError {
-        crate::failure::IntegrationError::Collapse {
-            time_s,
-            storey: self.storey,
-            ductility: self.ductility,
-            detail: format!(
-                "storey {} drifted {:.4} m, past its collapse drift of {:.4} m (collapse_drift_ratio of its height)",
-                self.storey, self.drift_m, self.collapse_drift_m
-            ),
-        }
-    }
 }
 
 impl YieldingStoreys {
