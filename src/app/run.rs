@@ -250,22 +250,29 @@ fn analyse_pair(
     n: usize,
     a: &AnalysisSettings,
 ) -> Result<Pair> {
+    // Both runs with one recorder type (the bare one without energies): one compiled copy of
+    // the step loops.
     let mut unc = (
-        ResponseRecorder::new(Layout::of(bare, a.response_floor), bare.dof_count(), Some(n)),
-        StoreyRecorder::new(bare, Some(n)),
+        (
+            ResponseRecorder::new(Layout::of(bare, a.response_floor), bare.dof_count(), Some(n)),
+            StoreyRecorder::new(bare, Some(n)),
+        ),
+        None::<&mut EnergyRecorder<Structure>>,
     );
     simulate(bare, ground, n, a, &mut unc)?;
-    let (uncontrolled, uncontrolled_history) = unc.0.finish();
+    let ((unc, unc_storeys), _) = unc;
+    let (uncontrolled, uncontrolled_history) = unc.finish();
     nonzero_response(uncontrolled.response_m(), ground.name())?;
+    let mut energy = EnergyRecorder::new(structure);
     let mut rec = (
         (
             ResponseRecorder::new(Layout::of(structure, a.response_floor), structure.dof_count(), Some(n)),
             StoreyRecorder::new(structure, Some(n)),
         ),
-        EnergyRecorder::new(structure),
+        Some(&mut energy),
     );
     let stats = simulate(structure, ground, n, a, &mut rec)?;
-    let ((response, storeys), energy) = rec;
+    let ((response, storeys), _) = rec;
     let (controlled, history) = response.finish();
     Ok(Pair {
         controlled,
@@ -275,7 +282,7 @@ fn analyse_pair(
         uncontrolled,
         uncontrolled_history,
         storeys: storeys.finish(),
-        storeys_uncontrolled: unc.1.finish(),
+        storeys_uncontrolled: unc_storeys.finish(),
     })
 }
 

@@ -76,17 +76,17 @@ pub fn alpha_rule(a: &AnalysisSettings) -> Option<AlphaFamily> {
 /// the fixed-size path ([`lockstep`]), larger models the general driver (the same algorithm on
 /// dense storage).
 ///
-/// The recorder is a trait object: one compiled copy of the step loops serves every recorder
-/// (a copy per recorder type, in every test and caller, made the build minutes longer), for the
-/// price of an indirect call a step.
+/// Generic in the recorder, so that its `commit` inlines into the step loop: a trait object
+/// made a linear step 1.4 times slower (108 ns against 75 ns, `newmark_kobe/linear/single`;
+/// the call clobbers every vector register). Each recorder type compiles its own copy of the
+/// loops: the crate's callers keep to two.
 pub fn simulate(
     model: &Structure,
     ground: &GroundMotion,
     substeps: usize,
     a: &AnalysisSettings,
-    mut recorder: &mut dyn Recorder,
+    recorder: &mut impl Recorder,
 ) -> Result<IntegrationStats> {
-    let recorder = &mut recorder;
     let driver = a.newmark.driver();
     let stats = match (a.integrator, alpha_rule(a)) {
         (IntegratorName::Dopri, _) => dopri::integrate(model, ground, substeps, &a.dopri, recorder)?,

@@ -28,6 +28,21 @@ impl<T, A: Recorder<T>, B: Recorder<T>> Recorder<T> for (A, B) {
     }
 }
 
+/// A recorder that may be absent (None records nothing): one recorder type for runs that
+/// record more or less, so that they share one compiled copy of the step loops.
+impl<T, R: Recorder<T>> Recorder<T> for Option<R> {
+    fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef<T>) {
+        if let Some(r) = self {
+            r.commit(t_s, a_g_m_s2, s);
+        }
+    }
+    fn commit_storeys(&mut self, storeys: &[StoreyState]) {
+        if let Some(r) = self {
+            r.commit_storeys(storeys);
+        }
+    }
+}
+
 impl<T, R: Recorder<T> + ?Sized> Recorder<T> for &mut R {
     fn commit(&mut self, t_s: f64, a_g_m_s2: f64, s: StateRef<T>) {
         (**self).commit(t_s, a_g_m_s2, s);
