@@ -169,6 +169,24 @@ fn a_storey_past_its_collapse_drift_stops_the_run_at_the_first_step_past_it() {
     assert!(general.starts_with(&format!("the storeys collapsed {at}")), "{general} (want {at})");
 }
 
+// Found by an independent red-team pass; each failed before its fix.
+#[test]
+fn red_team_negative_rayleigh_damping_and_huge_rayleigh_buildings_are_refused() {
+    // Ratios falling from 20 % to 0 fit a negative stiffness coefficient: mode 3 of the
+    // 3-storey building was damped negatively (-7 %) and the run created energy, exit 0.
+    let yielding = std::fs::read_to_string(root().join("scenarios/yielding.toml")).unwrap();
+    let text = yielding.replace("ratios = [0.03, 0.03]", "ratios = [0.2, 0.0]");
+    let e = Scenario::parse(&text, Path::new("negative.toml")).unwrap_err().to_string();
+    assert!(e.contains("negative.toml") && e.contains("rayleigh damping gives mode 3 a negative damping ratio"), "{e}");
+    // 3000 floors with Rayleigh damping: refused by the floor limit before the fit's
+    // eigenproblem (which ran for over a minute).
+    let masses = vec!["1.0e5"; 3000].join(", ");
+    let stiffness = vec!["1.0e8"; 3000].join(", ");
+    let text = format!("name = \"big\"\n[building]\nfloor_masses_kg = [{masses}]\nstorey_stiffness_n_per_m = [{stiffness}]\nrayleigh = {{ modes = [1, 2], ratios = [0.03, 0.03] }}\n[[records]]\nfile = \"kobe\"\n");
+    let e = Scenario::parse(&text, Path::new("big.toml")).unwrap_err().to_string();
+    assert!(e.contains("[building] 3000 floors, above the limit of 50"), "{e}");
+}
+
 #[test]
 fn bad_storey_input_is_refused_naming_the_key() {
     let base = "name = \"bad\"\n[building]\nfloor_masses_kg = [2.0e5, 2.0e5]\nstorey_stiffness_n_per_m = [1.0e8, 1.0e8]\nEXTRA\n[[records]]\nfile = \"kobe\"\n";

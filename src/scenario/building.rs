@@ -130,6 +130,10 @@ pub fn paper_building() -> Building {
 pub(crate) fn building(raw: RawBuilding) -> std::result::Result<Building, String> {
     let masses = raw.floor_masses_kg.unwrap_or_else(|| PAPER_FLOOR_MASSES_KG.to_vec());
     let n = masses.len();
+    // Before any work on the building (Rayleigh's fit solves its eigenproblem).
+    if n > super::checks::MAX_FLOORS {
+        return Err(format!("{n} floors, above the limit of {}", super::checks::MAX_FLOORS));
+    }
     let columns_given = raw.column_count.is_some()
         || raw.column_length_m.is_some()
         || raw.column_inertia_m4.is_some()

@@ -121,9 +121,6 @@ impl Scenario {
         check_name("name", &raw.name).map_err(fail)?;
         let building = building(raw.building).map_err(|m| fail(format!("[building] {m}")))?;
         let floors = building.storey_count();
-        if floors > MAX_FLOORS {
-            return Err(fail(format!("[building] {floors} floors, above the limit of {MAX_FLOORS}")));
-        }
         if raw.absorbers.len() > MAX_ABSORBERS {
             return Err(fail(format!(
                 "[[absorbers]]: {} absorbers, above the limit of {MAX_ABSORBERS}",

@@ -188,6 +188,18 @@ impl Building {
                 format!("rayleigh damping makes mode {} overdamped (ratio {})", mode + 1, crate::numbers::show(*z)),
             ));
         }
+        // A negative coefficient (ratios that fall too fast with frequency) damps some mode
+        // negatively: energy would be created. (Below -1e-12: rounding of a zero coefficient.)
+        if let Some((mode, z)) = b.damping_ratios().iter().enumerate().find(|(_, z)| **z < -1e-12) {
+            return Err(Invalid::key(
+                "rayleigh",
+                format!(
+                    "rayleigh damping gives mode {} a negative damping ratio ({:.3e}): choose ratios whose fit has no negative coefficient",
+                    mode + 1,
+                    z
+                ),
+            ));
+        }
         Ok(b)
     }
 
