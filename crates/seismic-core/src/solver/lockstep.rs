@@ -544,12 +544,7 @@ pub fn integrate<T: Real, const N: usize, E: Excitation + ?Sized>(
             // SAFETY: the CPU has AVX-512F and AVX2, just checked.
             return unsafe { integrate_avx512(model, rule, settings, excitation, substeps, recorder) };
         }
-        if T::AVX2 {
-            has(std::is_x86_feature_detected!("avx2"));
-            // SAFETY: the CPU has AVX2, just checked.
-            return unsafe { integrate_avx2(model, rule, settings, excitation, substeps, recorder) };
-        }
-        if T::DETECTED && crate::lanes::avx2() {
+        if T::AVX2 || (T::DETECTED && crate::lanes::avx2()) {
             has(std::is_x86_feature_detected!("avx2"));
             // SAFETY: the CPU has AVX2, just checked.
             return unsafe { integrate_avx2(model, rule, settings, excitation, substeps, recorder) };
